@@ -63,7 +63,11 @@ class TransferComponent(om.ExplicitComponent):
                                               self.options["method"], self._g_ref, self.options["pattern_margin"])
         for wrt in wrts:
             pat = self._patterns[of, wrt]
-            self.declare_partials(of, wrt, rows=pat.rows, cols=pat.cols)
+            if wrt in ("u_struct", "f_aero"):
+                # G or G^T: applied in every sweep of the coupled loop, so as CSR (DeclaredPattern.csr)
+                self.declare_partials(of, wrt, val=pat.csr())
+            else:
+                self.declare_partials(of, wrt, rows=pat.rows, cols=pat.cols)
 
     def _coordinates(self, inputs):
         al, bl = self.options["aero_layout"], self.options["beam_layout"]
@@ -83,7 +87,8 @@ class TransferComponent(om.ExplicitComponent):
         if getattr(self, "_lin_version", None) != (id(self._cache), self._cache.n_builds):
             g = self._cache.matrix(xa, xs)
             transfer = "u_struct" if of == "u_aero" else "f_aero"
-            values = self._patterns[of, transfer].values(g if of == "u_aero" else g.T)
+            pattern = self._patterns[of, transfer]
+            values = pattern.csr(pattern.values(g if of == "u_aero" else g.T))
             maps = {wrt: deriv.contraction_map(of, wrt, self._patterns[of, wrt]) for wrt in coords}
             self._lin = (transfer, values, maps)
             self._lin_version = (id(self._cache), self._cache.n_builds)
