@@ -17,7 +17,7 @@ import numpy as np
 import openmdao.api as om
 
 from aeroelastic_components.aerodynamics import VortexLatticeAnalysis
-from aeroelastic_components.coupled_linear_solvers import BestIterateGMRES, ZeroStartBlockGS
+from aeroelastic_components.coupled_linear_solvers import BestIterateGMRES, LoopBlockGS, ZeroStartBlockGS
 from aeroelastic_components.flight_conditions import FlightConditions
 from aeroelastic_components.layout import AeroLayout, BeamLayout
 from aeroelastic_components.structures import (AL2024, BeamInternalLoads, BeamSolver, BeamStress, Material,
@@ -70,7 +70,7 @@ def _linear_solver(kind, iprint):
     if kind == "lbgs":
         # tolerances above the round-off floor of the coupled residual (~1e-11): an adjoint seed
         # can start below it (rtol alone would then run every adjoint solve to maxiter)
-        return om.LinearBlockGS(maxiter=200, atol=1e-10, rtol=1e-10, iprint=iprint)
+        return LoopBlockGS(maxiter=200, atol=1e-10, rtol=1e-10, iprint=iprint)
 
     # rtol 1e-10, not 1e-12: the round-off floor of the coupled residual is ~5e-12 of ||b|| on
     # the small test model and ~1e-10 on the ATR coarse model at 0.9 q_div (condition number

@@ -1,0 +1,92 @@
+"""The default adjoint, LoopBlockGS (block Gauss-Seidel, coupled_linear_solvers.py), against an
+independent solve of the same linear systems.
+
+References: OpenMDAO's own LinearBlockGS in forward mode (one solve per design variable, the
+external-input products in every sweep: the path LoopBlockGS changes only in reverse), run to
+rtol 1e-14; and OpenMDAO's DirectSolver, one sparse LU of the assembled coupled Jacobian. The model
+is the coarse ATR 72 wing-box model of test_totals_coupled.py with every design-variable kind:
+shape (twist, cant, winglet twist: through x_aero0 / x_struct0, external inputs of the loop),
+sizing (skin / spar thickness: through the section properties, external too) and flight
+(alpha, q, mach).
+"""
+import numpy as np
+import openmdao.api as om
+import pytest
+
+from aeroelastic_components.coupled_linear_solvers import LoopBlockGS
+from aeroelastic_components.static_model import FlightPoint
+
+from opt_models import coarse_definition, model_problem
+
+POINT = FlightPoint("p", alpha_deg=4.0, mach=0.4, q=11348.4)
+FUNCTIONALS = ["p.CL", "p.CDi", "p.lift", "p.hinge_moment", "p.failure", "structural_mass",
+               "p.root_bending_moment", "p.tip_displacement"]
+DESIGN = {"twist_cp": None, "cant": None, "winglet_twist": None, "t_skin": [0, 12, 27], "t_spar": [5, 29],
+          "p.alpha": None, "p.q": None, "p.mach": None}
+
+
+def _problem(linear_solver, mode, coupling):
+    # tight Newton tolerances: the three linearisations must sit at the same state
+    d = coarse_definition(cant=45.0, coupling=coupling, linear_solver=linear_solver, atol=1e-10, rtol=1e-15)
+    prob = model_problem(d, [POINT], mode=mode, design_vars=DESIGN)
+    prob.set_val("twist_cp", [1.0, 0.5, -1.0])
+    prob.set_val("winglet_twist", 1.0)
+    prob.run_model()
+    return prob
+
+
+def _worst_block_error(J, ref):
+    """max over (functional, design variable) blocks of max|J - ref| / max|ref| (blocks with
+    max|ref| > 1e-12 of the largest entry of the functional's row)."""
+    worst = 0.0
+    for of in FUNCTIONALS:
+        row = max(np.max(np.abs(ref[of, wrt])) for wrt in DESIGN)
+        for wrt in DESIGN:
+            scale = np.max(np.abs(ref[of, wrt]))
+            if scale > 1e-12 * row:
+                worst = max(worst, np.max(np.abs(J[of, wrt] - ref[of, wrt])) / scale)
+    return worst
+
+
+@pytest.mark.parametrize("coupling", ["linear", "nonlinear"])
+def test_adjoint_matches_direct_and_forward(coupling, monkeypatch):
+    sweeps = []
+    iterate = LoopBlockGS._iterate_adjoint
+
+    def counted(self):
+        iterate(self)
+        sweeps.append(self._iter_count)
+    monkeypatch.setattr(LoopBlockGS, "_iterate_adjoint", counted)
+
+    J = {}
+    for solver, mode in (("lbgs", "rev"), ("lbgs", "fwd"), ("direct", "rev")):
+        prob = _problem(solver, mode, coupling)
+        if mode == "fwd":
+            # converged to round-off: at OpenMDAO's rtol (relative to the first residual) the
+            # forward sweeps stop 4e-7 short on the thickness blocks of the nonlinear formulation
+            prob.model._get_subsystem("model.p.coupled").linear_solver.options.update({"rtol": 1e-14, "atol": 1e-30})
+        J[solver, mode] = prob.compute_totals(of=FUNCTIONALS, wrt=list(DESIGN))
+    err_direct = _worst_block_error(J["lbgs", "rev"], J["direct", "rev"])
+    err_fwd = _worst_block_error(J["lbgs", "rev"], J["lbgs", "fwd"])
+    print(f"\n{coupling}: adjoint sweeps per response {sweeps}; worst block error vs direct {err_direct:.1e}, "
+          f"vs forward block GS {err_fwd:.1e}")
+    # rtol 1e-10 on the sweep update with a convergence rate ~0.1 (q / q_div at this point) leaves
+    # ~1e-11 of the adjoint: measured 2e-11 against the converged forward sweeps (and 1.6e-12
+    # against the adjoint run to rtol 1e-14)
+    assert err_fwd < 1e-9
+    # the assembled LU of the badly scaled coupled Jacobian is the least accurate of the three:
+    # 3.6e-9 (linear) and 3.3e-7 (nonlinear) from both block GS solutions, which agree with each
+    # other to 2e-11 (and on the ATR 72 coarse seed model a Richardson-extrapolated difference
+    # quotient of CL(alpha) sides with block GS: 2.7e-10 vs the LU's 4.6e-8)
+    assert err_direct < (1e-8 if coupling == "linear" else 1e-6)
+    # one adjoint solve per response entry of the loop (10 entries: structural_mass does not reach it), each in
+    # the ~log(1e-10)/log(0.1) = 10 sweeps the rate allows: not run to maxiter (200) as before
+    assert len(sweeps) == 10
+    assert max(sweeps) <= 20
+
+
+def test_adjoint_not_converged_is_an_error():
+    prob = _problem("lbgs", "rev", "linear")
+    prob.model._get_subsystem("model.p.coupled").linear_solver.options["maxiter"] = 3
+    with pytest.raises(om.AnalysisError, match="adjoint not converged in 3 sweeps"):
+        prob.compute_totals(of=["p.hinge_moment"], wrt=["cant"])
