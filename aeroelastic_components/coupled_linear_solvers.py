@@ -14,60 +14,64 @@ from scipy.sparse.linalg import LinearOperator, gmres
 class LoopBlockGS(om.LinearBlockGS):
     """Block Gauss-Seidel on the disciplines' own factorisations, fit for adjoint solves.
 
-    Forward solves (Newton's steps, forward totals) are OpenMDAO's LinearBlockGS. Reverse solves
-    (compute_totals in rev mode, one per response) differ in two ways:
+    Two departures from OpenMDAO's LinearBlockGS:
 
-    * Scope. An adjoint solve gets the parent's matvec scope, which holds the loop's external
-      inputs (x_aero0, x_struct0, the section properties, alpha, q). OpenMDAO then forms the
-      transposed products with their partials in every sweep and every residual evaluation,
-      although they are only read after the solve: on the ATR 72 coarse model these are 4 of
-      the 6 largest sub-Jacobians (the transfers' coordinate blocks) and half of the adjoint
-      time. Here the sweeps see the loop's own inputs only, and one last sweep with the
-      parent's scope forms the external products once, from the converged adjoint.
-    * Convergence test. The adjoint residual can grow 10^3-fold in the first sweep (it mixes the
-      load adjoint with the beam residual scaled by 1 / (q S)), and its round-off floor, eps
-      times the terms, grows with it: a residual test relative to the first norm then cannot be
-      met and every adjoint solve ran to maxiter (200 sweeps where 10 do). Here the test is on
-      the sweep's update of the adjoint, ||psi_k - psi_(k-1)|| <= rtol ||psi_k|| in every block
-      (subsystem) or <= atol,
-      which costs no extra residual evaluation (a block Gauss-Seidel sweep solves every
-      block exactly, so the update is the error times (1 - rate) / rate). The update has a
-      round-off floor of its own, eps times the beam's condition number (~1e-9 of ||psi|| on
-      the 3011-element seed model): an update that has stopped falling (not below the one two
-      sweeps before) while under ``floor_rtol`` ||psi|| is accepted as converged to it.
+    * Scope (reverse mode). An adjoint solve gets the parent's matvec scope, which holds the
+      loop's external inputs (x_aero0, x_struct0, the section properties, alpha, q). OpenMDAO
+      then forms the transposed products with their partials in every sweep and every residual
+      evaluation, although they are only read after the solve: on the ATR 72 coarse model these
+      are 4 of the 6 largest sub-Jacobians (the transfers' coordinate blocks) and half of the
+      adjoint time. Here the sweeps see the loop's own inputs only, and one last sweep with the
+      parent's scope forms the external products once, from the converged adjoint. (Forward
+      sweeps keep the parent's scope: there those products are part of every right-hand side.)
+    * Convergence test (both modes). OpenMDAO tests the residual relative to the first one. An
+      adjoint residual can grow 10^3-fold in the first sweep (it mixes the load adjoint with
+      the beam residual scaled by 1 / (q S)) and its round-off floor, eps times the terms, grows
+      with it; a Newton step after a small change of the inputs starts from a small residual.
+      Either way the test could not be met and the solve ran to maxiter (200 sweeps where 10
+      do). Here the test is on the sweep's update x_k - x_(k-1) of the solution (d_outputs in
+      fwd, d_residuals in rev): ||update|| <= rtol ||x_k|| in every block (subsystem: the
+      blocks differ by orders of magnitude), or <= atol. It costs no residual evaluation (a
+      sweep solves every block exactly, so the update is the error times (1 - rate) / rate).
+      The update has a round-off floor of its own, eps times the beam's condition number
+      (~1e-9 of ||x|| on the 3011-element seed model): an update that has stopped falling (not
+      below the one two sweeps before) while under ``floor_rtol`` ||x|| is accepted as converged
+      to it. A forward solve that does not converge is reported as OpenMDAO does (Newton's own
+      test then decides); an adjoint that does not converge raises AnalysisError.
     """
 
     def _declare_options(self):
         super()._declare_options()
         self.options.declare("floor_rtol", default=1e-6, lower=0.0,
-                             desc="adjoint sweeps: an update that stopped falling below floor_rtol ||psi|| is "
+                             desc="an update of the solution x that stopped falling below floor_rtol ||x|| is "
                                   "the round-off floor, accepted as converged")
 
     def _solve(self):
         if self._mode == "fwd":
-            return super()._solve()
+            return self._iterate(self._system()._doutputs)
         outer_scope_in = self._scope_in
         self._scope_in = frozenset()          # union with a sweep's own scope = the loop's inputs
         try:
-            self._iterate_adjoint()
+            self._iterate(self._system()._dresiduals)
         finally:
             self._scope_in = outer_scope_in
         if not is_undefined(outer_scope_in):
             self._single_iteration()          # the external products, from the converged adjoint
 
-    def _iterate_adjoint(self):
+    def _iterate(self, psi):
+        """Sweeps until the update of ``psi`` (d_outputs in fwd, d_residuals in rev) is converged."""
         system = self._system()
         maxiter, atol, rtol = (self.options[k] for k in ("maxiter", "atol", "rtol"))
         self._update_rhs_vec()
-        psi = system._dresiduals
-        if not np.any(self._rhs_vec):
+        if self._mode == "rev" and not np.any(self._rhs_vec):
+            # (in fwd the external d_inputs drive the solve through every sweep, whatever the rhs)
             psi.set_val(0.0)
             self._iter_count = 0
             return
         self._mpi_print_header()
         # per block (subsystem): the adjoints of the loads and of the scaled beam residual differ by
         # orders of magnitude, and one norm over all of them would test the largest block only
-        blocks = [sub._dresiduals._parent_slice for sub in system._subsystems_myproc]
+        blocks = [sub._doutputs._parent_slice for sub in system._subsystems_myproc]
         previous = psi.asarray(copy=True)
         relative = []                          # max over blocks of ||update|| / ||psi|| of each sweep
         for self._iter_count in range(1, maxiter + 1):
@@ -84,9 +88,12 @@ class LoopBlockGS(om.LinearBlockGS):
             if update <= atol or relative[-1] <= rtol or at_floor:
                 if self.options["iprint"] >= 1 and system.comm.rank == 0:
                     how = f"at the round-off floor {relative[-1]:.1e}" if at_floor else "converged"
-                    print(f"{self._solver_info.prefix}{self.SOLVER} adjoint {how} in {self._iter_count} sweeps")
+                    print(f"{self._solver_info.prefix}{self.SOLVER} {self._mode} {how} in {self._iter_count} sweeps")
                 return
             previous[:] = current
+        if self._mode == "fwd":                # an inexact Newton step: Newton's own test decides
+            self._convergence_failure()
+            return
         raise om.AnalysisError(f"{self.SOLVER} on '{system.pathname}': adjoint not converged in {maxiter} "
                                f"sweeps (update {relative[-1]:.2e} of ||psi||, rtol {rtol:g}); "
                                f"q is probably near the divergence pressure: use linear_solver='direct'")

@@ -16,16 +16,16 @@ response), and which mode ``setup(mode='auto')`` picks. The ratio is totals / an
 memory: ru_maxrss of the process after the model (monotone: read it as the high-water mark up to
 that model). An OpenAeroStruct comparison runs only if ``import openaerostruct`` works.
 
-Coupled linear solver for the totals: 'direct' (one sparse LU of the assembled coupled Jacobian,
-reused by every adjoint / forward solve). With 'lbgs' (the default for analyses) each adjoint
-solve is a block Gauss-Seidel iteration whose every sweep re-applies the partials w.r.t. the
-group's external inputs (the dense d circulation / d x_aero0 block) and whose tolerances
-(rtol 1e-12 of the right-hand side) lie below the round-off floor (~1e-7 of the right-hand side
-in reverse), so most adjoint solves run to maxiter = 200: ~10-100x one analysis. The last columns
-give the analysis time with 'lbgs' and the reverse totals (direct) over it.
+Coupled linear solver (``--solver``): 'lbgs' (the default of CouplingOptions: block Gauss-Seidel
+on the disciplines' own factorisations; its adjoint solves are coupled_linear_solvers.LoopBlockGS:
+the loop's external-input products once per solve, not per sweep, and an update-based stopping
+test, ~11 sweeps per response) or 'direct' (one sparse LU of the assembled coupled Jacobian,
+reused by every solve; slower analyses on the 1800-box meshes because of the dense AIC block).
+With 'direct' the last two columns give the 'lbgs' analysis time and the reverse totals over it.
 
-    python benchmarks/bench_totals.py [--quick] [--solver=direct|lbgs|krylov]
-    (--quick: the two 0.025 m models only; --solver: the coupled group's linear solver, default direct)
+    python benchmarks/bench_totals.py [--quick] [--rev-only] [--solver=direct|lbgs|krylov]
+    (--quick: the two 0.025 m models only; --rev-only: skip the forward totals, the slow column;
+    --solver: the coupled group's linear solver, default lbgs)
 """
 import resource
 import sys
@@ -83,9 +83,9 @@ def median_time(fn, n=N_RUNS):
     return float(np.median(times))
 
 
-def bench(element_size, boxes, linear_solver):
-    row = {}
-    for mode in ("fwd", "rev", "auto"):
+def bench(element_size, boxes, linear_solver, modes=("fwd", "rev", "auto")):
+    row = {"fwd": np.nan}
+    for mode in modes:
         prob, d = build(element_size, boxes, mode, linear_solver)
         prob.run_model()                                   # warm-up (compiles, builds patterns)
         prob.compute_totals()
@@ -120,14 +120,14 @@ def bench(element_size, boxes, linear_solver):
     return row
 
 
-def main(quick=False, linear_solver="direct"):
+def main(quick=False, linear_solver="lbgs", rev_only=False):
     sizes = ELEMENT_SIZES_M[:1] if quick else ELEMENT_SIZES_M
     print(f"coupled linear solver: {linear_solver!r}")
     print(f"{'elements':>8s} {'boxes':>6s} {'DVs':>4s} {'resp':>4s} {'analysis s':>10s} {'fwd s':>7s} {'rev s':>7s} "
           f"{'fwd/an':>7s} {'rev/an':>7s} {'auto':>5s} {'an. lbgs s':>10s} {'rev/an.lbgs':>11s} {'peak RSS MB':>11s}")
     for h in sizes:
         for boxes in ("coarse", "fine"):
-            r = bench(h, boxes, linear_solver)
+            r = bench(h, boxes, linear_solver, ("rev", "auto") if rev_only else ("fwd", "rev", "auto"))
             print(f"{r['elements']:8d} {r['boxes']:6d} {r['n_dv']:4d} {r['n_resp']:4d} {r['analysis']:10.3f} "
                   f"{r['fwd']:7.3f} {r['rev']:7.3f} {r['fwd'] / r['analysis']:7.2f} {r['rev'] / r['analysis']:7.2f} "
                   f"{r['auto']:>5s} {r.get('analysis_lbgs', r['analysis']):10.3f} "
@@ -142,4 +142,4 @@ def main(quick=False, linear_solver="direct"):
 
 if __name__ == "__main__":
     solver = [a.split("=")[1] for a in sys.argv if a.startswith("--solver=")]
-    main(quick="--quick" in sys.argv, linear_solver=solver[0] if solver else "direct")
+    main(quick="--quick" in sys.argv, linear_solver=solver[0] if solver else "lbgs", rev_only="--rev-only" in sys.argv)

@@ -1,4 +1,5 @@
-"""The default adjoint, LoopBlockGS (block Gauss-Seidel, coupled_linear_solvers.py), against an
+"""The default coupled linear solver, LoopBlockGS (block Gauss-Seidel, coupled_linear_solvers.py), adjoint
+and forward, against an
 independent solve of the same linear systems.
 
 References: OpenMDAO's own LinearBlockGS in forward mode (one solve per design variable, the
@@ -13,6 +14,7 @@ import numpy as np
 import openmdao.api as om
 import pytest
 
+from aeroelastic_components import coupled
 from aeroelastic_components.coupled_linear_solvers import LoopBlockGS
 from aeroelastic_components.static_model import FlightPoint
 
@@ -51,29 +53,34 @@ def _worst_block_error(J, ref):
 @pytest.mark.parametrize("coupling", ["linear", "nonlinear"])
 def test_adjoint_matches_direct_and_forward(coupling, monkeypatch):
     sweeps = []
-    iterate = LoopBlockGS._iterate_adjoint
+    iterate = LoopBlockGS._iterate
 
-    def counted(self):
-        iterate(self)
-        sweeps.append(self._iter_count)
-    monkeypatch.setattr(LoopBlockGS, "_iterate_adjoint", counted)
+    def counted(self, x):
+        iterate(self, x)
+        if self._mode == "rev":
+            sweeps.append(self._iter_count)
+    monkeypatch.setattr(LoopBlockGS, "_iterate", counted)
 
     J = {}
-    for solver, mode in (("lbgs", "rev"), ("lbgs", "fwd"), ("direct", "rev")):
-        prob = _problem(solver, mode, coupling)
-        if mode == "fwd":
-            # converged to round-off: at OpenMDAO's rtol (relative to the first residual) the
-            # forward sweeps stop 4e-7 short on the thickness blocks of the nonlinear formulation
-            prob.model._get_subsystem("model.p.coupled").linear_solver.options.update({"rtol": 1e-14, "atol": 1e-30})
+    for solver, mode in (("lbgs", "rev"), ("lbgs", "fwd"), ("reference", "fwd"), ("direct", "rev")):
+        with monkeypatch.context() as m:
+            if solver == "reference":
+                # OpenMDAO's own LinearBlockGS, converged to round-off: at rtol 1e-10 of the first
+                # residual it stops 4e-7 short on the thickness blocks of the nonlinear formulation
+                m.setattr(coupled, "_linear_solver",
+                          lambda kind, iprint: om.LinearBlockGS(maxiter=400, rtol=1e-14, atol=1e-30, iprint=-1))
+            prob = _problem("lbgs" if solver == "reference" else solver, mode, coupling)
         J[solver, mode] = prob.compute_totals(of=FUNCTIONALS, wrt=list(DESIGN))
     err_direct = _worst_block_error(J["lbgs", "rev"], J["direct", "rev"])
-    err_fwd = _worst_block_error(J["lbgs", "rev"], J["lbgs", "fwd"])
+    err_fwd = _worst_block_error(J["lbgs", "rev"], J["reference", "fwd"])
+    err_loop_fwd = _worst_block_error(J["lbgs", "fwd"], J["reference", "fwd"])
     print(f"\n{coupling}: adjoint sweeps per response {sweeps}; worst block error vs direct {err_direct:.1e}, "
-          f"vs forward block GS {err_fwd:.1e}")
+          f"vs forward block GS {err_fwd:.1e}; LoopBlockGS forward vs it {err_loop_fwd:.1e}")
     # rtol 1e-10 on the sweep update with a convergence rate ~0.1 (q / q_div at this point) leaves
     # ~1e-11 of the adjoint: measured 2e-11 against the converged forward sweeps (and 1.6e-12
     # against the adjoint run to rtol 1e-14)
     assert err_fwd < 1e-9
+    assert err_loop_fwd < 1e-9
     # the assembled LU of the badly scaled coupled Jacobian is the least accurate of the three:
     # 3.6e-9 (linear) and 3.3e-7 (nonlinear) from both block GS solutions, which agree with each
     # other to 2e-11 (and on the ATR 72 coarse seed model a Richardson-extrapolated difference
