@@ -7,9 +7,9 @@
 ``coupling='linear'`` is Nastran SOL 144: the influence matrix and force directions stay on the
 jig shape and the deformation only changes the normalwash through the box slopes, so the loop is
 linear in u and Newton converges in one step; ``'nonlinear'`` puts the aerodynamics on the
-deformed shape (as OpenAeroStruct). The loop's linear solver is GMRES preconditioned by one
-block Gauss-Seidel sweep, whose blocks are the disciplines' own factorisations (the AIC LU of
-the vortex lattice, the sparse LU of the beam): no coupled Jacobian is assembled.
+deformed shape (as OpenAeroStruct). The loop's default linear solver is block Gauss-Seidel
+(coupled_linear_solvers.LoopBlockGS), whose blocks are the disciplines' own factorisations (the
+AIC LU of the vortex lattice, the sparse LU of the beam): no coupled Jacobian is assembled.
 """
 from dataclasses import dataclass
 
@@ -68,8 +68,7 @@ def _linear_solver(kind, iprint):
     if kind == "direct":
         return om.DirectSolver(assemble_jac=True)
     if kind == "lbgs":
-        # tolerances above the round-off floor of the coupled residual (~1e-11): an adjoint seed
-        # can start below it (rtol alone would then run every adjoint solve to maxiter)
+        # rtol on each block's sweep update, atol on the update's norm (LoopBlockGS's test)
         return LoopBlockGS(maxiter=200, atol=1e-10, rtol=1e-10, iprint=iprint)
 
     # rtol 1e-10, not 1e-12: the round-off floor of the coupled residual is ~5e-12 of ||b|| on

@@ -100,9 +100,10 @@ class LoopBlockGS(om.LinearBlockGS):
 
 
 def _block_ratio(change, value, atol):
-    """||change|| / ||value|| of one block; 0 for a block whose change is below atol."""
+    """||change|| / ||value|| of one block; 0 for a block whose change is below atol (1 for a
+    block that changed to zero, no division by it)."""
     dn = np.linalg.norm(change)
-    return 0.0 if dn <= atol else dn / np.linalg.norm(value)
+    return 0.0 if dn <= atol else dn / max(np.linalg.norm(value), dn)
 
 
 class ZeroStartBlockGS(om.LinearBlockGS):

@@ -8,6 +8,10 @@ from aeroelastic_components.transfer.transfer_matrix import (
     METHODS, BeamSplineOptions, check_array, check_layouts, transfer_matrix)
 
 
+# the transferred quantity of each output: its partial is G (u_aero) or G^T (f_struct)
+TRANSFERRED = {"u_aero": "u_struct", "f_struct": "f_aero"}
+
+
 class TransferComponent(om.ExplicitComponent):
     """Base of ``DisplacementTransfer`` and ``LoadTransfer``: the same G(x_aero0, x_struct0).
 
@@ -63,7 +67,7 @@ class TransferComponent(om.ExplicitComponent):
                                               self.options["method"], self._g_ref, self.options["pattern_margin"])
         for wrt in wrts:
             pat = self._patterns[of, wrt]
-            if wrt in ("u_struct", "f_aero"):
+            if wrt == TRANSFERRED[of]:
                 # G or G^T: applied in every sweep of the coupled loop, so as CSR (DeclaredPattern.csr)
                 self.declare_partials(of, wrt, val=pat.csr())
             else:
@@ -86,7 +90,7 @@ class TransferComponent(om.ExplicitComponent):
         deriv = self._cache.derivatives(xa, xs) if coords else None
         if getattr(self, "_lin_version", None) != (id(self._cache), self._cache.n_builds):
             g = self._cache.matrix(xa, xs)
-            transfer = "u_struct" if of == "u_aero" else "f_aero"
+            transfer = TRANSFERRED[of]
             pattern = self._patterns[of, transfer]
             values = pattern.csr(pattern.values(g if of == "u_aero" else g.T))
             maps = {wrt: deriv.contraction_map(of, wrt, self._patterns[of, wrt]) for wrt in coords}
