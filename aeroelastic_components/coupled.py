@@ -28,7 +28,7 @@ from aeroelastic_components.structures.deformed_hinge_comp import DeformedHinge
 from aeroelastic_components.transfer import DisplacementTransfer, LoadTransfer
 
 NONLINEAR_SOLVERS = ("newton", "nlbgs", "nlbgs_aitken")
-LINEAR_SOLVERS = ("krylov", "direct", "lbgs")
+LINEAR_SOLVERS = ("krylov", "direct", "lbgs", "plain_bgs")
 
 
 @dataclass(frozen=True)
@@ -38,9 +38,11 @@ class CouplingOptions:
     coupling         : 'linear' (SOL 144, aero on the jig) or 'nonlinear' (aero on the deformed shape)
     transfer         : 'rigid_link' or 'beam_spline' (Nastran SPLINE2-like)
     nonlinear_solver : 'newton', 'nlbgs' or 'nlbgs_aitken' (block Gauss-Seidel, with Aitken relaxation)
-    linear_solver    : 'lbgs' (block Gauss-Seidel on the disciplines' own factorisations: the default,
-                       converges while q is below the divergence pressure), 'krylov' (GMRES
-                       preconditioned by one such sweep), or 'direct' (assembled sparse LU)
+    linear_solver    : 'lbgs' (the default: block Gauss-Seidel sweeps on the disciplines' own
+                       factorisations, accelerated by GMRES, coupled_linear_solvers.LoopBlockGS),
+                       'krylov' (OpenMDAO's ScipyKrylov-based GMRES preconditioned by one such sweep),
+                       'direct' (assembled sparse LU), or 'plain_bgs' (OpenMDAO's LinearBlockGS, plain
+                       sweeps: contract by ~q / q_div, for solver studies)
     atol, rtol       : residual tolerances of the nonlinear solver (the norm mixes N of the load
                        vectors with the beam residual / E; round-off leaves ~5e-8 on the finest seed model)
     maxiter          : nonlinear iterations allowed (None: 30 for Newton, 300 for block Gauss-Seidel)
@@ -68,8 +70,10 @@ def _linear_solver(kind, iprint):
     if kind == "direct":
         return om.DirectSolver(assemble_jac=True)
     if kind == "lbgs":
-        # rtol on each block's sweep update, atol on the update's norm (LoopBlockGS's test)
+        # rtol on the block-scaled sweep update, atol on the first sweep (LoopBlockGS's test)
         return LoopBlockGS(maxiter=200, atol=1e-10, rtol=1e-10, iprint=iprint)
+    if kind == "plain_bgs":
+        return om.LinearBlockGS(maxiter=200, atol=1e-10, rtol=1e-10, iprint=iprint)
 
     # rtol 1e-10, not 1e-12: the round-off floor of the coupled residual is ~5e-12 of ||b|| on
     # the small test model and ~1e-10 on the ATR coarse model at 0.9 q_div (condition number

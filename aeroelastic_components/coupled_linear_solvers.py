@@ -1,109 +1,156 @@
 """Linear solvers of the coupled loop that OpenMDAO's stock ones do not provide as needed.
 
-``LoopBlockGS``: block Gauss-Seidel whose adjoint sweeps skip the loop's external inputs and
-whose tolerance sits above the round-off floor in both modes (the default 'lbgs').
+``LoopBlockGS``: block Gauss-Seidel sweeps accelerated by GMRES, whose adjoint sweeps skip the
+loop's external inputs (the default 'lbgs').
 ``ZeroStartBlockGS``: one block Gauss-Seidel sweep from zero, a fixed preconditioner for GMRES.
 ``BestIterateGMRES``: GMRES from x0 = 0 that always hands its iterate to Newton.
 """
 import numpy as np
 import openmdao.api as om
-from openmdao.utils.general_utils import is_undefined
 from scipy.sparse.linalg import LinearOperator, gmres
 
 
 class LoopBlockGS(om.LinearBlockGS):
-    """Block Gauss-Seidel on the disciplines' own factorisations, fit for adjoint solves.
+    """Block Gauss-Seidel sweeps on the disciplines' own factorisations, accelerated by GMRES.
 
-    Two departures from OpenMDAO's LinearBlockGS:
+    One sweep (OpenMDAO's LinearBlockGS iteration: every block solved with its own factorisation,
+    the AIC LU and the beam's sparse LU) is an affine map z -> S(z) = T z + c of the state it
+    carries to the next sweep: the d_outputs in forward mode (the beam's displacement read by the
+    displacement transfer), the d_inputs in reverse mode (the adjoint load the transfer hands the
+    beam). Plain block Gauss-Seidel iterates z <- S(z) and contracts by the largest eigenvalue of
+    T, ~q / q_div: 11 sweeps at the seed's case 3. Here GMRES solves (I - T) z = c, one sweep per
+    Krylov vector (Saad 2003, sec. 6.5; the sweep is the preconditioner of Saad's sec. 9.3, applied
+    as a fixed operator from z = 0), then one last sweep from the solution sets every block: 5-7
+    sweeps at case 3, and no stagnation near divergence where the plain sweeps crawl.
 
+    * Stopping test. The residual of (I - T) z = c is the sweep's update S(z) - z. Its blocks
+      (subsystems) differ by orders of magnitude (the load adjoint vs the beam residual scaled by
+      1 / (q S)), so GMRES runs on the block-scaled system: each block divided by its norm in c
+      = S(0). It stops when the scaled residual is below rtol of its start (every block then meets
+      roughly rtol of its own size) or when ||c|| <= atol. (OpenMDAO's test, the residual relative
+      to the first one, could not be met in reverse mode: the adjoint residual grows 10^3-fold in
+      the first sweep and its round-off floor with it; every adjoint solve ran to maxiter.)
     * Scope (reverse mode). An adjoint solve gets the parent's matvec scope, which holds the
-      loop's external inputs (x_aero0, x_struct0, the section properties, alpha, q). OpenMDAO
-      then forms the transposed products with their partials in every sweep and every residual
-      evaluation, although they are only read after the solve: on the ATR 72 coarse model these
-      are 4 of the 6 largest sub-Jacobians (the transfers' coordinate blocks) and half of the
-      adjoint time. Here the sweeps see the loop's own inputs only, and one last sweep with the
-      parent's scope forms the external products once, from the converged adjoint. (Forward
-      sweeps keep the parent's scope: there those products are part of every right-hand side.)
-    * Convergence test (both modes). OpenMDAO tests the residual relative to the first one. An
-      adjoint residual can grow 10^3-fold in the first sweep (it mixes the load adjoint with
-      the beam residual scaled by 1 / (q S)) and its round-off floor, eps times the terms, grows
-      with it; a Newton step after a small change of the inputs starts from a small residual.
-      Either way the test could not be met and the solve ran to maxiter (200 sweeps where 10
-      do). Here the test is on the sweep's update x_k - x_(k-1) of the solution (d_outputs in
-      fwd, d_residuals in rev): ||update|| <= rtol ||x_k|| in every block (subsystem: the
-      blocks differ by orders of magnitude), or <= atol. It costs no residual evaluation (a
-      sweep solves every block exactly, so the update is the error times (1 - rate) / rate).
-      The update has a round-off floor of its own, eps times the beam's condition number
-      (~1e-9 of ||x|| on the 3011-element seed model): an update that has stopped falling (not
-      below the one two sweeps before) while under ``floor_rtol`` ||x|| is accepted as converged
-      to it. A forward solve that does not converge is reported as OpenMDAO does (Newton's own
-      test then decides); an adjoint that does not converge raises AnalysisError.
+      loop's external inputs (x_aero0, x_struct0, the section properties, alpha, q); OpenMDAO
+      then forms the transposed products with their partials in every sweep, although they are
+      only read after the solve (half of the adjoint time on the ATR 72 coarse model). Here the
+      Krylov sweeps see the loop's own inputs only, and the last sweep, with the parent's scope,
+      forms the external products once, from the converged adjoint. (Forward sweeps keep the
+      parent's scope: there those products are part of c.)
+
+    ``maxiter`` counts sweeps. A forward solve that does not converge is reported as OpenMDAO does
+    (Newton's own test then decides); an adjoint that does not converge raises AnalysisError.
     """
 
     def _declare_options(self):
         super()._declare_options()
-        self.options.declare("floor_rtol", default=1e-6, lower=0.0,
-                             desc="an update of the solution x that stopped falling below floor_rtol ||x|| is "
-                                  "the round-off floor, accepted as converged")
+        self.options.declare("restart", default=30, types=int, lower=1, desc="GMRES restart length (sweeps)")
 
     def _solve(self):
-        if self._mode == "fwd":
-            return self._iterate(self._system()._doutputs)
+        adjoint = self._mode == "rev"
         outer_scope_in = self._scope_in
-        self._scope_in = frozenset()          # union with a sweep's own scope = the loop's inputs
+        if adjoint:
+            self._scope_in = frozenset()      # union with a sweep's own scope = the loop's inputs
         try:
-            self._iterate(self._system()._dresiduals)
+            done = self._iterate()
         finally:
             self._scope_in = outer_scope_in
-        if not is_undefined(outer_scope_in):
-            self._single_iteration()          # the external products, from the converged adjoint
-
-    def _iterate(self, psi):
-        """Sweeps until the update of ``psi`` (d_outputs in fwd, d_residuals in rev) is converged."""
-        system = self._system()
-        maxiter, atol, rtol = (self.options[k] for k in ("maxiter", "atol", "rtol"))
-        self._update_rhs_vec()
-        if self._mode == "rev" and not np.any(self._rhs_vec):
-            # (in fwd the external d_inputs drive the solve through every sweep, whatever the rhs)
-            psi.set_val(0.0)
-            self._iter_count = 0
-            return
-        self._mpi_print_header()
-        # per block (subsystem): the adjoints of the loads and of the scaled beam residual differ by
-        # orders of magnitude, and one norm over all of them would test the largest block only
-        blocks = [sub._doutputs._parent_slice for sub in system._subsystems_myproc]
-        previous = psi.asarray(copy=True)
-        relative = []                          # max over blocks of ||update|| / ||psi|| of each sweep
-        for self._iter_count in range(1, maxiter + 1):
+        if done:
+            # from the converged state; in reverse mode with the parent's scope: the external products
             self._single_iteration()
-            current = psi.asarray()
-            change = current - previous
-            update = np.linalg.norm(change)
-            relative.append(max(_block_ratio(change[b], current[b], atol) for b in blocks))
-            self._mpi_print(self._iter_count, update, relative[-1])
-            if not np.isfinite(update):
-                self._inf_nan_failure()
-                return
-            at_floor = len(relative) > 2 and relative[-3] <= relative[-1] <= self.options["floor_rtol"]
-            if update <= atol or relative[-1] <= rtol or at_floor:
-                if self.options["iprint"] >= 1 and system.comm.rank == 0:
-                    how = f"at the round-off floor {relative[-1]:.1e}" if at_floor else "converged"
-                    print(f"{self._solver_info.prefix}{self.SOLVER} {self._mode} {how} in {self._iter_count} sweeps")
-                return
-            previous[:] = current
-        if self._mode == "fwd":                # an inexact Newton step: Newton's own test decides
+            self._iter_count += 1
+
+    def _sweep(self, state, z):
+        """S(z): one block Gauss-Seidel sweep from the carried state z."""
+        state.set_val(z)
+        self._single_iteration()
+        self._iter_count += 1
+        return state.asarray(copy=True)
+
+    def _iterate(self):
+        """GMRES on (I - T) z = c; leaves the solution in the carried state. False if there is
+        nothing to solve (reverse mode, zero right-hand side: the adjoint is zero)."""
+        system = self._system()
+        adjoint = self._mode == "rev"
+        maxiter, atol, rtol, restart = (self.options[k] for k in ("maxiter", "atol", "rtol", "restart"))
+        self._update_rhs_vec()
+        self._iter_count = 0
+        if adjoint and not np.any(self._rhs_vec):
+            # (in fwd the external d_inputs drive the solve through every sweep, whatever the rhs)
+            system._dresiduals.set_val(0.0)
+            return False
+        self._mpi_print_header()
+        state = system._dinputs if adjoint else system._doutputs
+        c = self._sweep(state, np.zeros(len(state)))
+        z = np.zeros_like(c)
+        c_norm = np.linalg.norm(c)
+        if not np.isfinite(c_norm):
+            self._inf_nan_failure()
+            return False
+        if c_norm <= atol:
+            state.set_val(z)
+            return True
+        # block scaling W: each subsystem's part of c to unit norm (parts c does not reach: by ||c||)
+        scale = np.full(c.size, 1.0 / c_norm)
+        for sub in system._subsystems_myproc:
+            block = (sub._dinputs if adjoint else sub._doutputs)._parent_slice
+            nb = np.linalg.norm(c[block])
+            if nb > 0.0:
+                scale[block] = 1.0 / nb
+        residual = scale * c                                  # W (c - (I - T) z) at z = 0
+        target = rtol * np.linalg.norm(residual)
+        res_norm = np.linalg.norm(residual)
+        self._mpi_print(self._iter_count, res_norm, 1.0)
+        while res_norm > target and self._iter_count < maxiter:
+            z, res_norm = self._gmres_cycle(state, c, z, scale, residual, res_norm, target,
+                                            min(restart, maxiter - self._iter_count))
+            if res_norm > target and self._iter_count < maxiter:    # restart from the true residual
+                residual = scale * (self._sweep(state, z) - z)
+                res_norm = np.linalg.norm(residual)
+        state.set_val(z)
+        if res_norm <= target:
+            if self.options["iprint"] >= 1 and system.comm.rank == 0:
+                print(f"{self._solver_info.prefix}{self.SOLVER} {self._mode} converged in {self._iter_count + 1} sweeps")
+            return True
+        if not adjoint:                        # an inexact Newton step: Newton's own test decides
             self._convergence_failure()
-            return
+            return True
         raise om.AnalysisError(f"{self.SOLVER} on '{system.pathname}': adjoint not converged in {maxiter} "
-                               f"sweeps (update {relative[-1]:.2e} of ||psi||, rtol {rtol:g}); "
+                               f"sweeps (scaled residual {res_norm / (target / rtol):.2e}, rtol {rtol:g}); "
                                f"q is probably near the divergence pressure: use linear_solver='direct'")
 
-
-def _block_ratio(change, value, atol):
-    """||change|| / ||value|| of one block; 0 for a block whose change is below atol (1 for a
-    block that changed to zero, no division by it)."""
-    dn = np.linalg.norm(change)
-    return 0.0 if dn <= atol else dn / max(np.linalg.norm(value), dn)
+    def _gmres_cycle(self, state, c, z, scale, residual, res_norm, target, m):
+        """Up to m Arnoldi steps (modified Gram-Schmidt, Givens rotations) on the scaled operator
+        W (I - T) W^-1 from z; returns the new z and the GMRES estimate of the scaled residual."""
+        basis = np.zeros((m + 1, c.size))
+        hess = np.zeros((m + 1, m))
+        cs, sn = np.zeros(m), np.zeros(m)
+        g = np.zeros(m + 1)
+        g[0] = res_norm
+        basis[0] = residual / res_norm
+        k = 0
+        for k in range(m):
+            v = basis[k] / scale
+            w = scale * (v - (self._sweep(state, v) - c))      # W (I - T) v, T v = S(v) - c
+            for i in range(k + 1):
+                hess[i, k] = basis[i] @ w
+                w -= hess[i, k] * basis[i]
+            hess[k + 1, k] = np.linalg.norm(w)
+            if hess[k + 1, k] > 0.0:
+                basis[k + 1] = w / hess[k + 1, k]
+            for i in range(k):                                  # earlier rotations on the new column
+                hess[i, k], hess[i + 1, k] = (cs[i] * hess[i, k] + sn[i] * hess[i + 1, k],
+                                              -sn[i] * hess[i, k] + cs[i] * hess[i + 1, k])
+            r = np.hypot(hess[k, k], hess[k + 1, k])
+            cs[k], sn[k] = hess[k, k] / r, hess[k + 1, k] / r
+            hess[k, k], hess[k + 1, k] = r, 0.0
+            g[k], g[k + 1] = cs[k] * g[k], -sn[k] * g[k]
+            self._mpi_print(self._iter_count, abs(g[k + 1]), abs(g[k + 1]) / (target / self.options["rtol"]))
+            if abs(g[k + 1]) <= target or hess[k + 1, k] == 0.0 and r == 0.0:
+                break
+        n = k + 1
+        y = np.linalg.solve(np.triu(hess[:n, :n]), g[:n])
+        return z + (basis[:n].T @ y) / scale, abs(g[n])
 
 
 class ZeroStartBlockGS(om.LinearBlockGS):

@@ -6,9 +6,11 @@ Cases: the seed's case 1 (alpha 3 deg, q = 11348.4 Pa) and case 3 (alpha 8 deg, 
 case near divergence: alpha 3 deg at q = 0.9 q_div, with q_div the model's SOL 144 divergence
 pressure (``static_aeroelastic.divergence_pressure``). Mach 0.4 throughout.
 
-Solvers (``CouplingOptions``): Newton with block Gauss-Seidel ('lbgs'), with a direct solve of
-the assembled coupled Jacobian ('direct') and with GMRES preconditioned by one block
-Gauss-Seidel sweep ('krylov'); nonlinear block Gauss-Seidel without and with Aitken relaxation;
+Solvers (``CouplingOptions``): Newton with plain block Gauss-Seidel sweeps ('plain_bgs',
+OpenMDAO's LinearBlockGS), with the same sweeps accelerated by GMRES ('lbgs', the default,
+coupled_linear_solvers.LoopBlockGS), with a direct solve of the assembled coupled Jacobian
+('direct') and with OpenMDAO's ScipyKrylov GMRES preconditioned by one block Gauss-Seidel sweep
+('krylov'); nonlinear block Gauss-Seidel without and with Aitken relaxation;
 each with the linear (SOL 144, jig-shape aero) and the nonlinear (deformed-shape aero) coupling.
 
 For every run: converged or not (and why), nonlinear iterations, linear iterations (sum over the
@@ -45,7 +47,8 @@ DIVERGENCE_FRACTION = 0.9
 
 SOLVERS = (
     # label, nonlinear solver, linear solver
-    ("Newton + LNBGS", "newton", "lbgs"),
+    ("Newton + LNBGS", "newton", "plain_bgs"),
+    ("Newton + GMRES-LNBGS", "newton", "lbgs"),
     ("Newton + Direct", "newton", "direct"),
     ("Newton + GMRES(BGS)", "newton", "krylov"),
     ("NLBGS", "nlbgs", "lbgs"),

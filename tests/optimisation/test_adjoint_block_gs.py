@@ -53,13 +53,13 @@ def _worst_block_error(J, ref):
 @pytest.mark.parametrize("coupling", ["linear", "nonlinear"])
 def test_adjoint_matches_direct_and_forward(coupling, monkeypatch):
     sweeps = []
-    iterate = LoopBlockGS._iterate
+    solve = LoopBlockGS._solve
 
-    def counted(self, x):
-        iterate(self, x)
+    def counted(self):
+        solve(self)
         if self._mode == "rev":
             sweeps.append(self._iter_count)
-    monkeypatch.setattr(LoopBlockGS, "_iterate", counted)
+    monkeypatch.setattr(LoopBlockGS, "_solve", counted)
 
     J = {}
     for solver, mode in (("lbgs", "rev"), ("lbgs", "fwd"), ("reference", "fwd"), ("direct", "rev")):
@@ -76,9 +76,8 @@ def test_adjoint_matches_direct_and_forward(coupling, monkeypatch):
     err_loop_fwd = _worst_block_error(J["lbgs", "fwd"], J["reference", "fwd"])
     print(f"\n{coupling}: adjoint sweeps per response {sweeps}; worst block error vs direct {err_direct:.1e}, "
           f"vs forward block GS {err_fwd:.1e}; LoopBlockGS forward vs it {err_loop_fwd:.1e}")
-    # rtol 1e-10 on the sweep update with a convergence rate ~0.1 (q / q_div at this point) leaves
-    # ~1e-11 of the adjoint: measured 2e-11 against the converged forward sweeps (and 1.6e-12
-    # against the adjoint run to rtol 1e-14)
+    # rtol 1e-10 on the block-scaled sweep update (GMRES residual) leaves ~1e-11 of the adjoint:
+    # measured 3e-11 against the converged forward sweeps
     assert err_fwd < 1e-9
     assert err_loop_fwd < 1e-9
     # the assembled LU of the badly scaled coupled Jacobian is the least accurate of the three:
@@ -87,7 +86,8 @@ def test_adjoint_matches_direct_and_forward(coupling, monkeypatch):
     # quotient of CL(alpha) sides with block GS: 2.7e-10 vs the LU's 4.6e-8)
     assert err_direct < (1e-8 if coupling == "linear" else 1e-6)
     # one adjoint solve per response entry of the loop (10 entries: structural_mass does not reach it), each in
-    # the ~log(1e-10)/log(0.1) = 10 sweeps the rate allows: not run to maxiter (200) as before
+    # 7-9 sweeps (GMRES on the sweep map; plain sweeps contract by ~q / q_div = 0.1 and take the
+    # ~log(1e-10)/log(0.1) = 10 the rate allows): not run to maxiter (200) as before
     assert len(sweeps) == 10
     assert max(sweeps) <= 20
 
