@@ -30,13 +30,13 @@ class LoopBlockGS(om.LinearBlockGS):
       roughly rtol of its own size) or when ||c|| <= atol. (OpenMDAO's test, the residual relative
       to the first one, could not be met in reverse mode: the adjoint residual grows 10^3-fold in
       the first sweep and its round-off floor with it; every adjoint solve ran to maxiter.)
-    * Scope (reverse mode). An adjoint solve gets the parent's matvec scope, which holds the
-      loop's external inputs (x_aero0, x_struct0, the section properties, alpha, q); OpenMDAO
-      then forms the transposed products with their partials in every sweep, although they are
-      only read after the solve (half of the adjoint time on the ATR 72 coarse model). Here the
-      Krylov sweeps see the loop's own inputs only, and the last sweep, with the parent's scope,
-      forms the external products once, from the converged adjoint. (Forward sweeps keep the
-      parent's scope: there those products are part of c.)
+    * Scope. A solve for total derivatives gets the parent's matvec scope, which holds the
+      loop's external inputs (x_aero0, x_struct0, the section properties, alpha, q), and
+      OpenMDAO forms the products with their partials in every sweep (half of the adjoint time
+      on the ATR 72 coarse model). They enter once: in forward mode through c (the sweep S(0)
+      runs with the parent's scope), in reverse mode as the transposed products of the
+      converged adjoint (the last sweep runs with it). The Krylov sweeps, T v, run with the
+      loop's own inputs only and a zero right-hand side.
 
     ``maxiter`` counts sweeps. A forward solve that does not converge is reported as OpenMDAO does
     (Newton's own test then decides); an adjoint that does not converge raises AnalysisError.
@@ -47,16 +47,14 @@ class LoopBlockGS(om.LinearBlockGS):
         self.options.declare("restart", default=30, types=int, lower=1, desc="GMRES restart length (sweeps)")
 
     def _solve(self):
-        adjoint = self._mode == "rev"
         outer_scope_in = self._scope_in
-        if adjoint:
-            self._scope_in = frozenset()      # union with a sweep's own scope = the loop's inputs
         try:
             done = self._iterate()
         finally:
             self._scope_in = outer_scope_in
         if done:
-            # from the converged state; in reverse mode with the parent's scope: the external products
+            # from the converged state, with the right-hand side and the parent's scope (in
+            # reverse mode this forms the external products)
             self._single_iteration()
             self._iter_count += 1
 
@@ -72,7 +70,6 @@ class LoopBlockGS(om.LinearBlockGS):
         nothing to solve (reverse mode, zero right-hand side: the adjoint is zero)."""
         system = self._system()
         adjoint = self._mode == "rev"
-        maxiter, atol, rtol, restart = (self.options[k] for k in ("maxiter", "atol", "rtol", "restart"))
         self._update_rhs_vec()
         self._iter_count = 0
         if adjoint and not np.any(self._rhs_vec):
@@ -81,7 +78,23 @@ class LoopBlockGS(om.LinearBlockGS):
             return False
         self._mpi_print_header()
         state = system._dinputs if adjoint else system._doutputs
+        loop_scope = frozenset()              # union with a sweep's own scope = the loop's own inputs
+        if adjoint:
+            self._scope_in = loop_scope
+        # c = S(0): forward with the parent's scope, whose external d_inputs drive the solve
         c = self._sweep(state, np.zeros(len(state)))
+        # T v: the same sweep with a zero right-hand side and no external inputs
+        self._scope_in = loop_scope
+        rhs = self._rhs_vec.copy()
+        self._rhs_vec[:] = 0.0
+        try:
+            return self._solve_fixed_point(system, state, c)
+        finally:
+            self._rhs_vec[:] = rhs
+
+    def _solve_fixed_point(self, system, state, c):
+        adjoint = self._mode == "rev"
+        maxiter, atol, rtol, restart = (self.options[k] for k in ("maxiter", "atol", "rtol", "restart"))
         z = np.zeros_like(c)
         c_norm = np.linalg.norm(c)
         if not np.isfinite(c_norm):
@@ -102,10 +115,10 @@ class LoopBlockGS(om.LinearBlockGS):
         res_norm = np.linalg.norm(residual)
         self._mpi_print(self._iter_count, res_norm, 1.0)
         while res_norm > target and self._iter_count < maxiter:
-            z, res_norm = self._gmres_cycle(state, c, z, scale, residual, res_norm, target,
+            z, res_norm = self._gmres_cycle(state, z, scale, residual, res_norm, target,
                                             min(restart, maxiter - self._iter_count))
             if res_norm > target and self._iter_count < maxiter:    # restart from the true residual
-                residual = scale * (self._sweep(state, z) - z)
+                residual = scale * (self._sweep(state, z) + c - z)
                 res_norm = np.linalg.norm(residual)
         state.set_val(z)
         if res_norm <= target:
@@ -119,38 +132,39 @@ class LoopBlockGS(om.LinearBlockGS):
                                f"sweeps (scaled residual {res_norm / (target / rtol):.2e}, rtol {rtol:g}); "
                                f"q is probably near the divergence pressure: use linear_solver='direct'")
 
-    def _gmres_cycle(self, state, c, z, scale, residual, res_norm, target, m):
+    def _gmres_cycle(self, state, z, scale, residual, res_norm, target, m):
         """Up to m Arnoldi steps (modified Gram-Schmidt, Givens rotations) on the scaled operator
         W (I - T) W^-1 from z; returns the new z and the GMRES estimate of the scaled residual."""
-        basis = np.zeros((m + 1, c.size))
+        basis = [residual / res_norm]                          # grown as needed: m is a cap
         hess = np.zeros((m + 1, m))
         cs, sn = np.zeros(m), np.zeros(m)
         g = np.zeros(m + 1)
         g[0] = res_norm
-        basis[0] = residual / res_norm
         k = 0
         for k in range(m):
             v = basis[k] / scale
-            w = scale * (v - (self._sweep(state, v) - c))      # W (I - T) v, T v = S(v) - c
+            w = scale * (v - self._sweep(state, v))            # W (I - T) v
             for i in range(k + 1):
                 hess[i, k] = basis[i] @ w
                 w -= hess[i, k] * basis[i]
             hess[k + 1, k] = np.linalg.norm(w)
-            if hess[k + 1, k] > 0.0:
-                basis[k + 1] = w / hess[k + 1, k]
+            basis.append(w / hess[k + 1, k] if hess[k + 1, k] > 0.0 else w)
             for i in range(k):                                  # earlier rotations on the new column
                 hess[i, k], hess[i + 1, k] = (cs[i] * hess[i, k] + sn[i] * hess[i + 1, k],
                                               -sn[i] * hess[i, k] + cs[i] * hess[i + 1, k])
             r = np.hypot(hess[k, k], hess[k + 1, k])
+            if r == 0.0:
+                raise om.AnalysisError(f"{self.SOLVER} on '{self._system().pathname}': I - T is singular "
+                                       f"(the loop is at its divergence pressure)")
             cs[k], sn[k] = hess[k, k] / r, hess[k + 1, k] / r
             hess[k, k], hess[k + 1, k] = r, 0.0
             g[k], g[k + 1] = cs[k] * g[k], -sn[k] * g[k]
             self._mpi_print(self._iter_count, abs(g[k + 1]), abs(g[k + 1]) / (target / self.options["rtol"]))
-            if abs(g[k + 1]) <= target or hess[k + 1, k] == 0.0 and r == 0.0:
+            if abs(g[k + 1]) <= target:
                 break
         n = k + 1
         y = np.linalg.solve(np.triu(hess[:n, :n]), g[:n])
-        return z + (basis[:n].T @ y) / scale, abs(g[n])
+        return z + (y @ np.array(basis[:n])) / scale, abs(g[n])
 
 
 class ZeroStartBlockGS(om.LinearBlockGS):
