@@ -137,9 +137,116 @@ def main(quick=False, linear_solver="lbgs", rev_only=False):
     except ImportError:
         print("OpenAeroStruct comparison skipped: openaerostruct is not installed (optional, never a dependency)")
     else:
-        print("OpenAeroStruct is installed, but the matching-rectangular-wing comparison is not implemented here")
+        oas_comparison()
 
 
-if __name__ == "__main__":
+# --- OpenAeroStruct next to us on a matching rectangular wing ------------------------------------
+# Half span 13.5 m, chord 2 m, nx x ny panels (boxes), ny beam elements, no winglet; sea level,
+# Mach 0.4 (v = 136.1 m/s, rho = 1.225 kg/m^3), alpha 5 deg; 11 design variables (5 twist control
+# points, 5 thickness control points, alpha) and 4 responses (CL, CD, KS failure, structural mass).
+# The lattices match; the structures do not (OAS: its tubular spar; us: the thin-walled wing box):
+# the comparison is of cost, with CL printed to show both solve a like problem. OAS runs with its
+# own default coupled solvers (NLBGS + Aitken, assembled direct linear solver), as its users get.
+# Sizes (nx, ny): OAS's dense VLM partials make the seed's 10 x 60 wing take > 15 min and 4.4 GB
+# for OAS (killed), so the comparison runs on smaller lattices.
+RECT = dict(semi_span=13.5, chord=2.0, alpha=5.0, mach=0.4, v=136.1, rho=1.225)
+OAS_SIZES = ((4, 20), (6, 40))
+
+
+def _ours_rectangular(nx, ny):
+    from aeroelastic_components.geometry.planform import WingPlanform
+    r = dict(RECT, nx=nx, ny=ny)
+    wing = WingPlanform(semi_span=r["semi_span"], root_chord=r["chord"], tip_chord=r["chord"],
+                        twist_deg=(0.0,) * 5, chordwise_boxes=r["nx"], spanwise_boxes=r["ny"])
+    d = ModelDefinition(wing=wing, winglet=None, beam_mesh=BeamMesh(wing_elements=r["ny"]), section="wingbox")
+    point = FlightPoint("p", alpha_deg=r["alpha"], mach=r["mach"], q=0.5 * r["rho"] * r["v"] ** 2)
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("model", StaticAeroelasticModel(definition=d, points=[point], geometry_partials=True),
+                             promotes=["*"])
+    ne = d.folding_wing().beam_layout.n_elements
+    prob.model.add_design_var("twist_cp")
+    prob.model.add_design_var("t_skin", indices=np.linspace(0, ne - 1, 5).astype(int))
+    prob.model.add_design_var("p.alpha", units="deg")
+    prob.model.add_objective("p.CDi")
+    for r_ in ("p.CL", "p.failure", "structural_mass"):
+        prob.model.add_constraint(r_, upper=1e30)
+    prob.setup(mode="rev")
+    set_flight_points(prob, [point])
+    return prob, "p.alpha", "p.CL"
+
+
+def _oas_rectangular(nx, ny):
+    from openaerostruct.geometry.utils import generate_mesh
+    from openaerostruct.integration.aerostruct_groups import AerostructGeometry, AerostructPoint
+    r = dict(RECT, nx=nx, ny=ny)
+    mesh = generate_mesh({"num_y": 2 * r["ny"] + 1, "num_x": r["nx"] + 1, "wing_type": "rect",
+                          "symmetry": True, "span": 2 * r["semi_span"], "root_chord": r["chord"]})
+    surface = {"name": "wing", "symmetry": True, "S_ref_type": "wetted", "fem_model_type": "tube", "mesh": mesh,
+               "thickness_cp": np.full(5, 0.05), "twist_cp": np.zeros(5), "CL0": 0.0, "CD0": 0.0,
+               "k_lam": 0.05, "t_over_c_cp": np.array([0.15]), "c_max_t": 0.303, "with_viscous": False,
+               "with_wave": False, "E": 73.1e9, "G": 28e9, "yield": 324e6 / 1.5, "mrho": 2780.0,
+               "fem_origin": 0.4, "wing_weight_ratio": 1.0, "struct_weight_relief": False,
+               "distributed_fuel_weight": False, "exact_failure_constraint": False}
+    prob = om.Problem(reports=False)
+    flow = om.IndepVarComp()
+    for name, val, units in (("v", r["v"], "m/s"), ("alpha", r["alpha"], "deg"), ("beta", 0.0, "deg"),
+                             ("Mach_number", r["mach"], None), ("re", 1e6, "1/m"), ("rho", r["rho"], "kg/m**3"),
+                             ("CT", 9.8e-5, "1/s"), ("R", 1.5e6, "m"), ("W0", 2e4, "kg"),
+                             ("speed_of_sound", 340.3, "m/s"), ("load_factor", 1.0, None),
+                             ("empty_cg", np.zeros(3), "m")):
+        flow.add_output(name, val=val, units=units)
+    prob.model.add_subsystem("flow", flow, promotes=["*"])
+    prob.model.add_subsystem("wing", AerostructGeometry(surface=surface))
+    prob.model.add_subsystem("AS_point_0", AerostructPoint(surfaces=[surface]),
+                             promotes_inputs=["v", "alpha", "beta", "Mach_number", "re", "rho", "CT", "R", "W0",
+                                              "speed_of_sound", "empty_cg", "load_factor"])
+    pt, perf = "AS_point_0", "AS_point_0.wing_perf"
+    for src, dst in (("local_stiff_transformed", f"{pt}.coupled.wing.local_stiff_transformed"),
+                     ("nodes", f"{pt}.coupled.wing.nodes"), ("mesh", f"{pt}.coupled.wing.mesh"),
+                     ("radius", f"{perf}.radius"), ("thickness", f"{perf}.thickness"), ("nodes", f"{perf}.nodes"),
+                     ("cg_location", f"{pt}.total_perf.wing_cg_location"),
+                     ("structural_mass", f"{pt}.total_perf.wing_structural_mass"), ("t_over_c", f"{perf}.t_over_c")):
+        prob.model.connect(f"wing.{src}", dst)
+    prob.model.add_design_var("wing.twist_cp")
+    prob.model.add_design_var("wing.thickness_cp")
+    prob.model.add_design_var("alpha", units="deg")
+    prob.model.add_objective(f"{pt}.CD")
+    for r_ in (f"{pt}.CL", f"{perf}.failure", "wing.structural_mass"):
+        prob.model.add_constraint(r_, upper=1e30)
+    prob.setup(mode="rev")
+    prob.model._get_subsystem(f"{pt}.coupled").nonlinear_solver.options["iprint"] = -1
+    return prob, "alpha", f"{pt}.CL"
+
+
+def oas_comparison():
+    """Analysis and reverse-mode totals (what 'auto' picks: 4 responses < 11 DVs) of OpenAeroStruct and
+    of this package on RECT, medians of N_RUNS after a warm-up."""
+    print(f"\nOpenAeroStruct comparison: rectangular wing {RECT['semi_span']} m x {RECT['chord']} m, "
+          f"11 DVs, 4 responses")
+    print(f"{'panels':>8s} {'code':>16s} {'CL':>8s} {'analysis s':>10s} {'rev s':>7s} {'rev/an':>7s}")
+    for nx, ny in OAS_SIZES:
+        rows = {}
+        for label, build_fn in (("openaerostruct", _oas_rectangular), ("this package", _ours_rectangular)):
+            prob, alpha_name, cl_name = build_fn(nx, ny)
+            prob.run_model()                                    # warm-up
+            prob.compute_totals()
+            alpha = [RECT["alpha"]]
+
+            def analysis():
+                alpha[0] = 2 * RECT["alpha"] - alpha[0] + 1e-3
+                prob.set_val(alpha_name, alpha[0], units="deg")
+                prob.run_model()
+            t_an = median_time(analysis)
+            t_rev = median_time(prob.compute_totals)
+            rows[label] = (t_an, t_rev)
+            print(f"{nx:>3d} x {ny:<3d} {label:>16s} {float(prob.get_val(cl_name)[0]):8.4f} {t_an:10.3f} "
+                  f"{t_rev:7.3f} {t_rev / t_an:7.2f}", flush=True)
+        (a_oas, r_oas), (a_us, r_us) = rows["openaerostruct"], rows["this package"]
+        print(f"{'':>8s} OpenAeroStruct / this package: analysis {a_oas / a_us:.1f}x, rev totals {r_oas / r_us:.1f}x")
+
+
+if __name__ == "__main__" and "--oas-only" in sys.argv:
+    oas_comparison()
+elif __name__ == "__main__":
     solver = [a.split("=")[1] for a in sys.argv if a.startswith("--solver=")]
     main(quick="--quick" in sys.argv, linear_solver=solver[0] if solver else "lbgs", rev_only="--rev-only" in sys.argv)
