@@ -17,13 +17,13 @@ memory: ru_maxrss of the process after the model (monotone: read it as the high-
 that model). An OpenAeroStruct comparison runs only if ``import openaerostruct`` works.
 
 Coupled linear solver (``--solver``): 'lbgs' (the default of CouplingOptions: block Gauss-Seidel
-on the disciplines' own factorisations; its adjoint solves are coupled_linear_solvers.LoopBlockGS:
-the loop's external-input products once per solve, not per sweep, and an update-based stopping
-test, ~11 sweeps per response) or 'direct' (one sparse LU of the assembled coupled Jacobian,
+on the disciplines' own factorisations accelerated by GMRES, coupled_linear_solvers.LoopBlockGS:
+the loop's external-input products once per solve, not per sweep, 7-9 sweeps per response) or 'direct' (one sparse LU of the assembled coupled Jacobian,
 reused by every solve; slower analyses on the 1800-box meshes because of the dense AIC block).
 With 'direct' the last two columns give the 'lbgs' analysis time and the reverse totals over it.
 
-    python benchmarks/bench_totals.py [--quick] [--rev-only] [--solver=direct|lbgs|krylov]
+    python benchmarks/bench_totals.py [--quick] [--rev-only] [--solver=direct|lbgs|krylov|plain_bgs]
+    python benchmarks/bench_totals.py --oas-only   (the OpenAeroStruct comparison alone)
     (--quick: the two 0.025 m models only; --rev-only: skip the forward totals, the slow column;
     --solver: the coupled group's linear solver, default lbgs)
 """
