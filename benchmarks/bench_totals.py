@@ -18,8 +18,9 @@ that model). An OpenAeroStruct comparison runs only if ``import openaerostruct``
 
 Coupled linear solver (``--solver``): 'lbgs' (the default of CouplingOptions: block Gauss-Seidel
 on the disciplines' own factorisations accelerated by GMRES, coupled_linear_solvers.LoopBlockGS:
-the loop's external-input products once per solve, not per sweep, 7-9 sweeps per response) or 'direct' (one sparse LU of the assembled coupled Jacobian,
-reused by every solve; slower analyses on the 1800-box meshes because of the dense AIC block).
+the loop's external-input products once per solve, not per sweep, 7-9 sweeps per response) or
+'direct' (one sparse LU of the assembled coupled Jacobian, reused by every solve; slower analyses
+on the 1800-box meshes because of the dense AIC block).
 With 'direct' the last two columns give the 'lbgs' analysis time and the reverse totals over it.
 
     python benchmarks/bench_totals.py [--quick] [--rev-only] [--solver=direct|lbgs|krylov|plain_bgs]
