@@ -88,12 +88,11 @@ class LoopBlockGS(om.LinearBlockGS):
         rhs = self._rhs_vec.copy()
         self._rhs_vec[:] = 0.0
         try:
-            return self._solve_fixed_point(system, state, c)
+            return self._solve_fixed_point(system, state, c, adjoint)
         finally:
             self._rhs_vec[:] = rhs
 
-    def _solve_fixed_point(self, system, state, c):
-        adjoint = self._mode == "rev"
+    def _solve_fixed_point(self, system, state, c, adjoint):
         maxiter, atol, rtol, restart = (self.options[k] for k in ("maxiter", "atol", "rtol", "restart"))
         z = np.zeros_like(c)
         c_norm = np.linalg.norm(c)
@@ -134,7 +133,12 @@ class LoopBlockGS(om.LinearBlockGS):
 
     def _gmres_cycle(self, state, z, scale, residual, res_norm, target, m):
         """Up to m Arnoldi steps (modified Gram-Schmidt, Givens rotations) on the scaled operator
-        W (I - T) W^-1 from z; returns the new z and the GMRES estimate of the scaled residual."""
+        W (I - T) W^-1 from z; returns the new z and the GMRES estimate of the scaled residual.
+
+        Not scipy's gmres (BestIterateGMRES uses it): that one accepts a cycle only on the true
+        residual, which costs a sweep per cycle and sits at the sweeps' round-off floor: in the
+        'krylov' adjoint solves on the ATR 72 coarse model it stalled at 6e-10..1.4e-9 of ||b||
+        and restarted until maxiter (5 s for 11 responses)."""
         basis = [residual / res_norm]                          # grown as needed: m is a cap
         hess = np.zeros((m + 1, m))
         cs, sn = np.zeros(m), np.zeros(m)
