@@ -47,7 +47,7 @@ def definition(wing_boxes=(4, 20), winglet_boxes=(4, 6), element_size=0.1):
     winglet = replace(atr72_winglet("coarse"), chordwise_boxes=winglet_boxes[0], spanwise_boxes=winglet_boxes[1])
     return ModelDefinition(wing=wing, winglet=winglet, beam_mesh=BeamMesh(element_size=element_size),
                            section="wingbox", wingbox=SIZING, material=AL2024_T3, safety_factor=1.5,
-                           solver=CouplingOptions(coupling="linear", transfer="beam_spline", linear_solver="direct"))
+                           solver=CouplingOptions(coupling="linear", transfer="beam_spline", linear_solver="lbgs"))
 
 
 def model_name(cant):

@@ -47,7 +47,7 @@ def definition(wing_boxes=(6, 30), winglet_boxes=(6, 10), element_size=0.05, can
                       spanwise_boxes=winglet_boxes[1])
     return ModelDefinition(wing=wing, winglet=winglet, beam_mesh=BeamMesh(element_size=element_size),
                            section="wingbox", material=AL2024_T3, safety_factor=1.5,
-                           solver=CouplingOptions(coupling="linear", transfer="beam_spline", linear_solver="direct"))
+                           solver=CouplingOptions(coupling="linear", transfer="beam_spline", linear_solver="lbgs"))
 
 
 def build(d, maxiter=100, tol=1e-8, mass_factor=1.05):
