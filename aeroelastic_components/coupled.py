@@ -18,6 +18,7 @@ import openmdao.api as om
 
 from aeroelastic_components.aerodynamics import VortexLatticeAnalysis
 from aeroelastic_components.coupled_linear_solvers import BestIterateGMRES, LoopBlockGS, ZeroStartBlockGS
+from aeroelastic_components.loop_newton import LoopNewton
 from aeroelastic_components.flight_conditions import FlightConditions
 from aeroelastic_components.layout import AeroLayout, BeamLayout
 from aeroelastic_components.structures import (AL2024, BeamInternalLoads, BeamSolver, BeamStress, Material,
@@ -146,8 +147,9 @@ class AeroelasticCoupling(om.Group):
                            promotes_inputs=["x_struct0", "f_struct", *PROP_ORDER] + (["hinge_axis"] if has_hinge else []),
                            promotes_outputs=["u_struct"])
         if so.nonlinear_solver == "newton":
-            self.nonlinear_solver = om.NewtonSolver(solve_subsystems=True, maxiter=so.maxiter or 30, atol=so.atol,
-                                                    rtol=so.rtol, iprint=so.iprint, err_on_non_converge=True)
+            # (LoopNewton: Newton that skips the partials w.r.t. the loop's external inputs)
+            self.nonlinear_solver = LoopNewton(solve_subsystems=True, maxiter=so.maxiter or 30, atol=so.atol,
+                                               rtol=so.rtol, iprint=so.iprint, err_on_non_converge=True)
         else:
             self.nonlinear_solver = om.NonlinearBlockGS(maxiter=so.maxiter or 300, atol=so.atol, rtol=so.rtol,
                                                         iprint=so.iprint, use_aitken=so.nonlinear_solver == "nlbgs_aitken",

@@ -22,7 +22,11 @@ class VortexLatticeSolver(om.ImplicitComponent):
     kernel contracted with Gamma, are declared partials.
     Complex step: under complex step apply_nonlinear switches to the numba-free reference AIC
     (reference_kernels.py), so check_partials(method='cs') works on small meshes.
+    ``frozen_inputs`` (set by loop_newton.LoopNewton): with x_aero and mach both in it the kernel is
+    skipped and their partials keep their last values (a Newton step of the linear formulation).
     """
+
+    frozen_inputs = frozenset()
 
     def initialize(self):
         self.options.declare("layout", types=AeroLayout, desc="aero surfaces and their corner grids")
@@ -97,6 +101,8 @@ class VortexLatticeSolver(om.ImplicitComponent):
         A = self._aic(inputs)
         partials["circulation", "circulation"] = A
         if not (self.options["mach_partials"] or self.options["geometry_partials"]):
+            return
+        if {"x_aero", "mach"} <= self.frozen_inputs:
             return
         g = self._geom
         sigma = check_mach(inputs["mach"])

@@ -22,7 +22,10 @@ class BeamSolver(om.ImplicitComponent):
     section properties analytic (sparse); x_struct0 by element-level complex step (exact to
     machine precision, vectorised); hinge_axis analytic. ``linearize`` factorises K_sys once
     (scipy splu); ``solve_linear`` reuses the factors in fwd and rev mode.
+    ``frozen_inputs`` (set by loop_newton.LoopNewton): inputs in it keep their last partials.
     """
+
+    frozen_inputs = frozenset()
 
     def initialize(self):
         self.options.declare("layout", types=BeamLayout, desc="beam topology (nodes, segments, hinge, clamp)")
@@ -111,16 +114,20 @@ class BeamSolver(om.ImplicitComponent):
         if self._lu is None or self._lu_data is None or not np.array_equal(self._lu_data, kvals):
             self._lu, self._lu_data = m.factorize(m.pattern_K.csc(kvals)), kvals.copy()
         u = outputs["u_struct"]
-        dF = m.element_forces_dprops(es, u)
-        for p, key in enumerate(PROP_ORDER):
-            partials["u_struct", key] = self._pat_prop.values(dF[p], w)
+        frozen = self.frozen_inputs
+        if not frozen.issuperset(PROP_ORDER):
+            dF = m.element_forces_dprops(es, u)
+            for p, key in enumerate(PROP_ORDER):
+                if key not in frozen:
+                    partials["u_struct", key] = self._pat_prop.values(dF[p], w)
         if not self.options["coordinate_partials"]:
             return
-        ue = m.element_u(u)
-        dFx = m.element_cs_dx(inputs["x_struct0"], props, lambda e: np.einsum(
-            "nji,nj->ni", e.B, e.end_loads_B(ue)))                       # (ne, 12, 6)
-        partials["u_struct", "x_struct0"] = self._pat_x.values(dFx, w)
-        if m.hinge is not None:
+        if "x_struct0" not in frozen:
+            ue = m.element_u(u)
+            dFx = m.element_cs_dx(inputs["x_struct0"], props, lambda e: np.einsum(
+                "nji,nj->ni", e.B, e.end_loads_B(ue)))                       # (ne, 12, 6)
+            partials["u_struct", "x_struct0"] = self._pat_x.values(dFx, w)
+        if m.hinge is not None and "hinge_axis" not in frozen:
             partials["u_struct", "hinge_axis"] = m.residual_dh(u, inputs["f_struct"], es, h_in).ravel()
 
     def solve_linear(self, d_outputs, d_residuals, mode):

@@ -19,7 +19,10 @@ class TransferComponent(om.ExplicitComponent):
     at setup, from the reference coordinates ``x_aero0_ref``/``x_struct0_ref`` widened by
     ``pattern_margin`` nodes on each side; without them every aero point may attach to every node
     of its segment (fine for small models). A run whose G leaves the declared pattern raises.
+    ``frozen_inputs`` (set by loop_newton.LoopNewton): coordinates in it keep their last partials.
     """
+
+    frozen_inputs = frozenset()
 
     def initialize(self):
         self.options.declare("aero_layout", types=AeroLayout, desc="aero corner grids (layout.AeroLayout)")
@@ -86,17 +89,19 @@ class TransferComponent(om.ExplicitComponent):
         """Partials of ``of`` at the current coordinates: (G or G^T values on the declared sparsity,
         {wrt: D} with coordinate-partial values = D @ state), built once per geometry."""
         xa, xs = self._coordinates(inputs)
-        coords = ("x_aero0", "x_struct0") if self.options["coordinate_partials"] else ()
+        coords = tuple(c for c in ("x_aero0", "x_struct0") if c not in self.frozen_inputs) \
+            if self.options["coordinate_partials"] else ()
         deriv = self._cache.derivatives(xa, xs) if coords else None
         if getattr(self, "_lin_version", None) != (id(self._cache), self._cache.n_builds):
             g = self._cache.matrix(xa, xs)
             transfer = TRANSFERRED[of]
             pattern = self._patterns[of, transfer]
             values = pattern.csr(pattern.values(g if of == "u_aero" else g.T))
-            maps = {wrt: deriv.contraction_map(of, wrt, self._patterns[of, wrt]) for wrt in coords}
-            self._lin = (transfer, values, maps)
+            self._lin = (transfer, values, {})
             self._lin_version = (id(self._cache), self._cache.n_builds)
         transfer, values, maps = self._lin
         partials[of, transfer] = values
-        for wrt, d in maps.items():
-            partials[of, wrt] = d @ state
+        for wrt in coords:
+            if wrt not in maps:
+                maps[wrt] = deriv.contraction_map(of, wrt, self._patterns[of, wrt])
+            partials[of, wrt] = maps[wrt] @ state
