@@ -9,19 +9,21 @@ cant 45 deg, one flight point (case 3: sea level, alpha 8 deg, Mach 0.4, q = 113
     11 responses:        CDi (objective), CL, lift, hinge_moment, failure (KS), structural_mass,
                          root_bending_moment (2), tip_displacement (3)
 
-Times (median of N_RUNS, after a warm-up that compiles the numba kernels): one analysis
-(``run_model`` after a change of alpha, so every component recomputes), ``compute_totals`` in
-forward mode (one linear solve per design variable) and in reverse mode (one adjoint solve per
-response), and which mode ``setup(mode='auto')`` picks. The ratio is totals / analysis. Peak
-memory: ru_maxrss of the process after the model (monotone: read it as the high-water mark up to
-that model). An OpenAeroStruct comparison runs only if ``import openaerostruct`` works.
+Times: N_RUNS optimiser iterations after a warm-up that compiles the numba kernels, medians. Each
+iteration sets a new design (every design variable moves, so the analysis rebuilds the AIC and its
+LU, the transfer matrix G and the beam factorisation, as in an optimisation), times one analysis
+(``run_model``) and then ``compute_totals`` at it: in forward mode (one linear solve per design
+variable) and in reverse mode (one adjoint solve per response); and which mode
+``setup(mode='auto')`` picks. The ratio is totals / analysis. 're-solve' is ``run_model`` after a
+change of alpha alone (AIC, G and the beam factorisation cached: a DOE over flight conditions).
+Peak memory: ru_maxrss of the process after the model (monotone: read it as the high-water mark up
+to that model). An OpenAeroStruct comparison runs only if ``import openaerostruct`` works.
 
 Coupled linear solver (``--solver``): 'lbgs' (the default of CouplingOptions: block Gauss-Seidel
 on the disciplines' own factorisations accelerated by GMRES, coupled_linear_solvers.LoopBlockGS:
 the loop's external-input products once per solve, not per sweep, 7-9 sweeps per response) or
 'direct' (one sparse LU of the assembled coupled Jacobian, reused by every solve; slower analyses
 on the 1800-box meshes because of the dense AIC block).
-With 'direct' the last two columns give the 'lbgs' analysis time and the reverse totals over it.
 
     python benchmarks/bench_totals.py [--quick] [--rev-only] [--solver=direct|lbgs|krylov|plain_bgs]
     python benchmarks/bench_totals.py --oas-only   (the OpenAeroStruct comparison alone)
@@ -84,7 +86,22 @@ def median_time(fn, n=N_RUNS):
     return float(np.median(times))
 
 
+def set_design(prob, k, base):
+    """Design k (k = 0, 1, ...) near the start, as an optimiser's iterate: every design variable
+    moves, so every cache (AIC and its LU, G, the beam factorisation) is rebuilt in the analysis."""
+    s = 0.01 * (k + 1)
+    prob.set_val("twist_cp", np.linspace(1.0, -1.0, 6) * 10.0 * s)
+    prob.set_val("cant", 45.0 + 100.0 * s)
+    prob.set_val("winglet_twist", 50.0 * s)
+    prob.set_val("t_skin", base["t_skin"] * (1.0 + s))
+    prob.set_val("t_spar", base["t_spar"] * (1.0 + s))
+    prob.set_val("case3.alpha", 8.0 + 10.0 * s, units="deg")
+    prob.set_val("case3.mach", 0.4 + 0.5 * s)
+
+
 def bench(element_size, boxes, linear_solver, modes=("fwd", "rev", "auto")):
+    """Per mode: N_RUNS optimiser iterations (a new design, run_model, compute_totals), medians;
+    and the re-solve of one design at a new alpha (AIC, G and the beam factorisation cached)."""
     row = {"fwd": np.nan}
     for mode in modes:
         prob, d = build(element_size, boxes, mode, linear_solver)
@@ -93,46 +110,45 @@ def bench(element_size, boxes, linear_solver, modes=("fwd", "rev", "auto")):
         if mode == "auto":
             row["auto"] = prob._mode
             continue
+        base = {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
+        t_an, t_tot = [], []
+        for k in range(N_RUNS):
+            set_design(prob, k, base)
+            t0 = time.perf_counter()
+            prob.run_model()
+            t1 = time.perf_counter()
+            prob.compute_totals()
+            t_an.append(t1 - t0)
+            t_tot.append(time.perf_counter() - t1)
+        row["analysis"] = min(row.get("analysis", np.inf), float(np.median(t_an)))
+        row[mode] = float(np.median(t_tot))
         alpha = [8.0]
 
-        def analysis():
-            alpha[0] = 16.0 - alpha[0] + 1e-3              # a new alpha each run: a genuine re-solve
+        def resolve():
+            alpha[0] = 16.0 - alpha[0] + 1e-3              # a new alpha: the same AIC, G and K
             prob.set_val("case3.alpha", alpha[0])
             prob.run_model()
-        row["analysis"] = min(row.get("analysis", np.inf), median_time(analysis))
-        row[mode] = median_time(prob.compute_totals)
+        row["resolve"] = min(row.get("resolve", np.inf), median_time(resolve))
         row["n_dv"] = sum(m["size"] for m in prob.model.get_design_vars().values())
         row["n_resp"] = sum(m["size"] for m in prob.model.get_responses().values())
         fw = d.folding_wing()
         row["elements"], row["boxes"] = fw.beam_layout.n_elements, fw.aero_layout.n_boxes
-    if linear_solver != "lbgs":
-        # the same analysis with block Gauss-Seidel on the disciplines' factorisations (no assembled
-        # coupled Jacobian): the cheaper analysis on the 1800-box meshes
-        prob, d = build(element_size, boxes, "rev", "lbgs")
-        prob.run_model()
-        alpha = [8.0]
-
-        def analysis_lbgs():
-            alpha[0] = 16.0 - alpha[0] + 1e-3
-            prob.set_val("case3.alpha", alpha[0])
-            prob.run_model()
-        row["analysis_lbgs"] = median_time(analysis_lbgs)
     row["rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return row
 
 
 def main(quick=False, linear_solver="lbgs", rev_only=False):
     sizes = ELEMENT_SIZES_M[:1] if quick else ELEMENT_SIZES_M
-    print(f"coupled linear solver: {linear_solver!r}")
+    print(f"coupled linear solver: {linear_solver!r}; medians of {N_RUNS} optimiser iterations (new design, "
+          f"analysis, totals)")
     print(f"{'elements':>8s} {'boxes':>6s} {'DVs':>4s} {'resp':>4s} {'analysis s':>10s} {'fwd s':>7s} {'rev s':>7s} "
-          f"{'fwd/an':>7s} {'rev/an':>7s} {'auto':>5s} {'an. lbgs s':>10s} {'rev/an.lbgs':>11s} {'peak RSS MB':>11s}")
+          f"{'fwd/an':>7s} {'rev/an':>7s} {'auto':>5s} {'re-solve s':>10s} {'peak RSS MB':>11s}")
     for h in sizes:
         for boxes in ("coarse", "fine"):
             r = bench(h, boxes, linear_solver, ("rev", "auto") if rev_only else ("fwd", "rev", "auto"))
             print(f"{r['elements']:8d} {r['boxes']:6d} {r['n_dv']:4d} {r['n_resp']:4d} {r['analysis']:10.3f} "
                   f"{r['fwd']:7.3f} {r['rev']:7.3f} {r['fwd'] / r['analysis']:7.2f} {r['rev'] / r['analysis']:7.2f} "
-                  f"{r['auto']:>5s} {r.get('analysis_lbgs', r['analysis']):10.3f} "
-                  f"{r['rev'] / r.get('analysis_lbgs', r['analysis']):11.2f} {r['rss_mb']:11.0f}", flush=True)
+                  f"{r['auto']:>5s} {r['resolve']:10.3f} {r['rss_mb']:11.0f}", flush=True)
     try:
         import openaerostruct  # noqa: F401
     except ImportError:
@@ -173,7 +189,7 @@ def _ours_rectangular(nx, ny):
         prob.model.add_constraint(r_, upper=1e30)
     prob.setup(mode="rev")
     set_flight_points(prob, [point])
-    return prob, "p.alpha", "p.CL"
+    return prob, "p.alpha", "p.CL", "twist_cp"
 
 
 def _oas_rectangular(nx, ny):
@@ -216,29 +232,33 @@ def _oas_rectangular(nx, ny):
         prob.model.add_constraint(r_, upper=1e30)
     prob.setup(mode="rev")
     prob.model._get_subsystem(f"{pt}.coupled").nonlinear_solver.options["iprint"] = -1
-    return prob, "alpha", f"{pt}.CL"
+    return prob, "alpha", f"{pt}.CL", "wing.twist_cp"
 
 
 def oas_comparison():
     """Analysis and reverse-mode totals (what 'auto' picks: 4 responses < 11 DVs) of OpenAeroStruct and
-    of this package on RECT, medians of N_RUNS after a warm-up."""
+    of this package on RECT: medians of N_RUNS optimiser iterations (twist and alpha changed, run_model,
+    compute_totals) after a warm-up."""
     print(f"\nOpenAeroStruct comparison: rectangular wing {RECT['semi_span']} m x {RECT['chord']} m, "
           f"11 DVs, 4 responses")
     print(f"{'panels':>8s} {'code':>16s} {'CL':>8s} {'analysis s':>10s} {'rev s':>7s} {'rev/an':>7s}")
     for nx, ny in OAS_SIZES:
         rows = {}
         for label, build_fn in (("openaerostruct", _oas_rectangular), ("this package", _ours_rectangular)):
-            prob, alpha_name, cl_name = build_fn(nx, ny)
+            prob, alpha_name, cl_name, twist_name = build_fn(nx, ny)
             prob.run_model()                                    # warm-up
             prob.compute_totals()
-            alpha = [RECT["alpha"]]
-
-            def analysis():
-                alpha[0] = 2 * RECT["alpha"] - alpha[0] + 1e-3
-                prob.set_val(alpha_name, alpha[0], units="deg")
+            t_an, t_rev = [], []
+            for k in range(N_RUNS):                             # optimiser iterations: twist and alpha move
+                prob.set_val(twist_name, np.linspace(0.5, -0.5, 5) * (k + 1))
+                prob.set_val(alpha_name, RECT["alpha"] + 0.1 * (k + 1), units="deg")
+                t0 = time.perf_counter()
                 prob.run_model()
-            t_an = median_time(analysis)
-            t_rev = median_time(prob.compute_totals)
+                t1 = time.perf_counter()
+                prob.compute_totals()
+                t_an.append(t1 - t0)
+                t_rev.append(time.perf_counter() - t1)
+            t_an, t_rev = float(np.median(t_an)), float(np.median(t_rev))
             rows[label] = (t_an, t_rev)
             print(f"{nx:>3d} x {ny:<3d} {label:>16s} {float(prob.get_val(cl_name)[0]):8.4f} {t_an:10.3f} "
                   f"{t_rev:7.3f} {t_rev / t_an:7.2f}", flush=True)
