@@ -117,6 +117,63 @@ def horseshoe_normalwash_grad(px, py, pz, ax, ay, az, bx, by, bz, nx, ny, nz):
             -g2x - sbx, -g2y - sby, -g2z - sbz)
 
 
+@njit(cache=True, fastmath=False)
+def _bound_vgrad(px, py, pz, ax, ay, az, bx, by, bz, nx, ny, nz):
+    """_bound and _bound_grad in one pass (shared distances): velocity (3) and the gradients of
+    n . v w.r.t. r1 = p - a and r2 = p - b (6)."""
+    r1x, r1y, r1z = px - ax, py - ay, pz - az
+    r2x, r2y, r2z = px - bx, py - by, pz - bz
+    a = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+    b = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+    d = r1x * r2x + r1y * r2y + r1z * r2z
+    ab = a * b
+    if ab + d <= CORE * ab or ab == 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    N = a + b
+    Dn = ab * (ab + d)
+    K = INV4PI * N / Dn
+    Ka = INV4PI * (1.0 / Dn - N * b * (2.0 * ab + d) / (Dn * Dn))
+    Kb = INV4PI * (1.0 / Dn - N * a * (2.0 * ab + d) / (Dn * Dn))
+    Kd = -INV4PI * N * ab / (Dn * Dn)
+    cx, cy, cz = r1y * r2z - r1z * r2y, r1z * r2x - r1x * r2z, r1x * r2y - r1y * r2x
+    t = nx * cx + ny * cy + nz * cz
+    g1x = t * (Ka * r1x / a + Kd * r2x) + K * (r2y * nz - r2z * ny)
+    g1y = t * (Ka * r1y / a + Kd * r2y) + K * (r2z * nx - r2x * nz)
+    g1z = t * (Ka * r1z / a + Kd * r2z) + K * (r2x * ny - r2y * nx)
+    g2x = t * (Kb * r2x / b + Kd * r1x) + K * (ny * r1z - nz * r1y)
+    g2y = t * (Kb * r2y / b + Kd * r1y) + K * (nz * r1x - nx * r1z)
+    g2z = t * (Kb * r2z / b + Kd * r1z) + K * (nx * r1y - ny * r1x)
+    return K * cx, K * cy, K * cz, g1x, g1y, g1z, g2x, g2y, g2z
+
+
+@njit(cache=True, fastmath=False)
+def _semi_vgrad(px, py, pz, qx, qy, qz, nx, ny, nz):
+    """_semi and _semi_grad in one pass: velocity (3) and the gradient of n . v w.r.t. r = p - q (3)."""
+    rx, ry, rz = px - qx, py - qy, pz - qz
+    a = np.sqrt(rx * rx + ry * ry + rz * rz)
+    t = a - rx
+    if t <= CORE * a or a == 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    L = INV4PI / (a * t)
+    s = ry * nz - rz * ny
+    f = -L * L / INV4PI
+    h = (2.0 * a - rx) / a
+    return 0.0, -rz * L, ry * L, s * f * (h * rx - a), L * nz + s * f * h * ry, -L * ny + s * f * h * rz
+
+
+@njit(cache=True, fastmath=False)
+def horseshoe_velocity_grad(px, py, pz, ax, ay, az, bx, by, bz, nx, ny, nz):
+    """horseshoe_velocity and horseshoe_normalwash_grad in one pass (12 values: v, then the
+    gradients of n . v w.r.t. p, a and b), for the derivative kernel."""
+    v1x, v1y, v1z, g1x, g1y, g1z, g2x, g2y, g2z = _bound_vgrad(px, py, pz, ax, ay, az, bx, by, bz, nx, ny, nz)
+    v2x, v2y, v2z, sbx, sby, sbz = _semi_vgrad(px, py, pz, bx, by, bz, nx, ny, nz)
+    v3x, v3y, v3z, sax, say, saz = _semi_vgrad(px, py, pz, ax, ay, az, nx, ny, nz)
+    return (v1x + v2x - v3x, v1y + v2y - v3y, v1z + v2z - v3z,
+            g1x + g2x + sbx - sax, g1y + g2y + sby - say, g1z + g2z + sbz - saz,
+            -g1x + sax, -g1y + say, -g1z + saz,
+            -g2x - sbx, -g2y - sby, -g2z - sbz)
+
+
 @njit(cache=True, parallel=True, fastmath=False)
 def aic_matrix(cp, nrm, pa, pb, sigma, symmetric):
     """Aerodynamic influence coefficients A_jk = v_k(C_j) . n_j (physical normalwash).
@@ -187,30 +244,28 @@ def aic_gamma_derivatives(cp, nrm, pa, pb, gamma, sigma, symmetric, corners, n_p
             bx0, by, bz = pb[k, 0], pb[k, 1], pb[k, 2]
             ax = sigma * ax0
             bx = sigma * bx0
-            vx, vy, vz = horseshoe_velocity(px, cy, cz, ax, ay, az, bx, by, bz)
-            r = horseshoe_normalwash_grad(px, cy, cz, ax, ay, az, bx, by, bz, nx, ny, nz)
+            # velocity and normalwash gradient in one pass (horseshoe_velocity_grad)
+            vx, vy, vz, gpx, gpy, gpz, gax, gay, gaz, gbx, gby, gbz = horseshoe_velocity_grad(
+                px, cy, cz, ax, ay, az, bx, by, bz, nx, ny, nz)
             # stretched-space gradients -> physical: x component times sigma
-            gpx, gpy, gpz = r[0], r[1], r[2]
-            gax, gay, gaz = r[3], r[4], r[5]
-            gbx, gby, gbz = r[6], r[7], r[8]
-            ds_k = r[0] * cx0 + r[3] * ax0 + r[6] * bx0
+            ds_k = gpx * cx0 + gax * ax0 + gbx * bx0
             if symmetric:
-                ux, uy, uz = horseshoe_velocity(px, cy, cz, bx, -by, bz, ax, -ay, az)
+                ux, uy, uz, mpx, mpy, mpz, m_bx, m_by, m_bz, m_ax, m_ay, m_az = horseshoe_velocity_grad(
+                    px, cy, cz, bx, -by, bz, ax, -ay, az, nx, ny, nz)
                 vx += ux
                 vy += uy
                 vz += uz
-                m = horseshoe_normalwash_grad(px, cy, cz, bx, -by, bz, ax, -ay, az, nx, ny, nz)
-                gpx += m[0]
-                gpy += m[1]
-                gpz += m[2]
+                gpx += mpx
+                gpy += mpy
+                gpz += mpz
                 # first point of the image is b mirrored, second is a mirrored
-                gbx += m[3]
-                gby -= m[4]
-                gbz += m[5]
-                gax += m[6]
-                gay -= m[7]
-                gaz += m[8]
-                ds_k += m[0] * cx0 + m[3] * bx0 + m[6] * ax0
+                gbx += m_bx
+                gby -= m_by
+                gbz += m_bz
+                gax += m_ax
+                gay -= m_ay
+                gaz += m_az
+                ds_k += mpx * cx0 + m_bx * bx0 + m_ax * ax0
             gcx += g * gpx
             gcy += g * gpy
             gcz += g * gpz
