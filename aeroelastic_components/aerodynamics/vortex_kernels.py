@@ -23,6 +23,7 @@ from numba import njit, prange
 
 INV4PI = 1.0 / (4.0 * np.pi)
 CORE = 1e-10
+TREFFTZ_BLOCKS = 32        # parallel blocks of points in trefftz_drag_gradients (>= the threads)
 
 
 @njit(cache=True, fastmath=False)
@@ -353,34 +354,33 @@ def trefftz_drag_gradients(py, pz, my, mz, vy, vz, vgam, pgam):
     """Gradients of D = -sum_i pgam_i (v_i my_i + w_i mz_i), (v_i, w_i) induced at (py_i, pz_i).
 
     Returns d D / d (py, pz) (n_p, 2), d D / d (vy, vz) (n_v, 2) and d D / d vgam (n_v,),
-    with (my, mz) and pgam held fixed. Two parallel passes (over points, then over vortices) so that
-    every thread writes only its own rows: no race, no (n_p, n_v) temporary.
+    with (my, mz) and pgam held fixed. One pass over the (point, vortex) pairs: the points are
+    split into TREFFTZ_BLOCKS blocks, one per parallel iteration, each summing its vortex gradients into its own
+    row of a (blocks, n_v) buffer (no race, no (n_p, n_v) temporary), summed at the end.
     """
     n = py.shape[0]
     m = vy.shape[0]
-    gp = np.zeros((n, 2))
     inv2pi = 0.5 / np.pi
-    for i in prange(n):
-        sy = 0.0
-        sz = 0.0
-        for k in range(m):
-            _, dsy, dsz = _trefftz_pair(py[i] - vy[k], pz[i] - vz[k], my[i], mz[i])
-            sy += vgam[k] * dsy
-            sz += vgam[k] * dsz
-        gp[i, 0] = -pgam[i] * inv2pi * sy
-        gp[i, 1] = -pgam[i] * inv2pi * sz
-    gv = np.zeros((m, 2))
-    gg = np.zeros(m)
-    for k in prange(m):
-        sy = 0.0
-        sz = 0.0
-        sg = 0.0
-        for i in range(n):
-            s_ik, dsy, dsz = _trefftz_pair(py[i] - vy[k], pz[i] - vz[k], my[i], mz[i])
-            sy -= pgam[i] * dsy
-            sz -= pgam[i] * dsz
-            sg += pgam[i] * s_ik
-        gv[k, 0] = -vgam[k] * inv2pi * sy
-        gv[k, 1] = -vgam[k] * inv2pi * sz
-        gg[k] = -inv2pi * sg
+    n_blk = min(n, TREFFTZ_BLOCKS)
+    gp = np.zeros((n, 2))
+    bv = np.zeros((n_blk, m, 3))          # per block: -sum_i pgam_i d s_ik / d (ry, rz), sum_i pgam_i s_ik
+    for blk in prange(n_blk):
+        for i in range(blk * n // n_blk, (blk + 1) * n // n_blk):
+            sy = 0.0
+            sz = 0.0
+            pg = pgam[i]
+            for k in range(m):
+                s_ik, dsy, dsz = _trefftz_pair(py[i] - vy[k], pz[i] - vz[k], my[i], mz[i])
+                sy += vgam[k] * dsy
+                sz += vgam[k] * dsz
+                bv[blk, k, 0] -= pg * dsy
+                bv[blk, k, 1] -= pg * dsz
+                bv[blk, k, 2] += pg * s_ik
+            gp[i, 0] = -pg * inv2pi * sy
+            gp[i, 1] = -pg * inv2pi * sz
+    tot = bv.sum(axis=0)
+    gv = np.empty((m, 2))
+    gv[:, 0] = -vgam * inv2pi * tot[:, 0]
+    gv[:, 1] = -vgam * inv2pi * tot[:, 1]
+    gg = -inv2pi * tot[:, 2]
     return gp, gv, gg
