@@ -46,6 +46,27 @@ class LoopBlockGS(om.LinearBlockGS):
         super()._declare_options()
         self.options.declare("restart", default=30, types=int, lower=1, desc="GMRES restart length (sweeps)")
 
+    def _setup_solvers(self, system, depth):
+        super()._setup_solvers(system, depth)
+        self._carried = {}
+
+    def _carried_state(self, adjoint):
+        """Indices of the state a sweep carries and the subsystem (block) of each: fwd every
+        d_output; rev the d_inputs fed by the loop's own outputs (the external ones are zero in
+        the Krylov sweeps and set by the last sweep: 53 k of 129 k entries on the finest model)."""
+        if adjoint not in self._carried:
+            system = self._system()
+            vec = system._dinputs if adjoint else system._doutputs
+            sources = system._problem_meta["model_ref"]()._conn_global_abs_in2out
+            own = system.pathname + "."
+            idx = np.concatenate([np.arange(start, stop) for name, start, stop in vec.ranges()
+                                  if not adjoint or sources[name].startswith(own)])
+            block = np.zeros(len(vec), dtype=int)
+            for b, sub in enumerate(system._subsystems_myproc):
+                block[(sub._dinputs if adjoint else sub._doutputs)._parent_slice] = b
+            self._carried[adjoint] = (idx, block[idx])
+        return self._carried[adjoint]
+
     def _solve(self):
         outer_scope_in = self._scope_in
         try:
@@ -59,11 +80,15 @@ class LoopBlockGS(om.LinearBlockGS):
             self._iter_count += 1
 
     def _sweep(self, state, z):
-        """S(z): one block Gauss-Seidel sweep from the carried state z."""
-        state.set_val(z)
+        """S(z): one block Gauss-Seidel sweep from the carried state z (_carried_state entries;
+        the others zero)."""
+        idx = self._carried_idx
+        full = np.zeros(len(state))
+        full[idx] = z
+        state.set_val(full)
         self._single_iteration()
         self._iter_count += 1
-        return state.asarray(copy=True)
+        return state.asarray()[idx]
 
     def _iterate(self):
         """GMRES on (I - T) z = c; leaves the solution in the carried state. False if there is
@@ -78,11 +103,12 @@ class LoopBlockGS(om.LinearBlockGS):
             return False
         self._mpi_print_header()
         state = system._dinputs if adjoint else system._doutputs
+        self._carried_idx, self._carried_block = self._carried_state(adjoint)
         loop_scope = frozenset()              # union with a sweep's own scope = the loop's own inputs
         if adjoint:
             self._scope_in = loop_scope
         # c = S(0): forward with the parent's scope, whose external d_inputs drive the solve
-        c = self._sweep(state, np.zeros(len(state)))
+        c = self._sweep(state, np.zeros(self._carried_idx.size))
         # T v: the same sweep with a zero right-hand side and no external inputs
         self._scope_in = loop_scope
         rhs = self._rhs_vec.copy()
@@ -100,12 +126,12 @@ class LoopBlockGS(om.LinearBlockGS):
             self._inf_nan_failure()
             return False
         if c_norm <= atol:
-            state.set_val(z)
+            self._set_carried(state, z)
             return True
         # block scaling W: each subsystem's part of c to unit norm (parts c does not reach: by ||c||)
         scale = np.full(c.size, 1.0 / c_norm)
-        for sub in system._subsystems_myproc:
-            block = (sub._dinputs if adjoint else sub._doutputs)._parent_slice
+        for b in range(len(system._subsystems_myproc)):
+            block = self._carried_block == b
             nb = np.linalg.norm(c[block])
             if nb > 0.0:
                 scale[block] = 1.0 / nb
@@ -119,7 +145,7 @@ class LoopBlockGS(om.LinearBlockGS):
             if res_norm > target and self._iter_count < maxiter:    # restart from the true residual
                 residual = scale * (self._sweep(state, z) + c - z)
                 res_norm = np.linalg.norm(residual)
-        state.set_val(z)
+        self._set_carried(state, z)
         if res_norm <= target:
             if self.options["iprint"] >= 1 and system.comm.rank == 0:
                 print(f"{self._solver_info.prefix}{self.SOLVER} {self._mode} converged in {self._iter_count + 1} sweeps")
@@ -130,6 +156,11 @@ class LoopBlockGS(om.LinearBlockGS):
         raise om.AnalysisError(f"{self.SOLVER} on '{system.pathname}': adjoint not converged in {maxiter} "
                                f"sweeps (scaled residual {res_norm / (target / rtol):.2e}, rtol {rtol:g}); "
                                f"q is probably near the divergence pressure: use linear_solver='direct'")
+
+    def _set_carried(self, state, z):
+        full = np.zeros(len(state))
+        full[self._carried_idx] = z
+        state.set_val(full)
 
     def _gmres_cycle(self, state, z, scale, residual, res_norm, target, m):
         """Up to m Arnoldi steps (modified Gram-Schmidt, Givens rotations) on the scaled operator
