@@ -2,6 +2,7 @@
 import numpy as np
 import openmdao.api as om
 
+from aeroelastic_components.csr_partial import CsrPartial
 from aeroelastic_components.layout import AeroLayout
 from .box_geometry import box_corner_indices, box_geometry, width_gradient, area_gradient
 from .normal_force_loads import nodal_forces, nodal_force_partials, nodal_force_patterns
@@ -32,8 +33,11 @@ class NormalForceLoads(om.ExplicitComponent):
         (rg, cg), (rx, cx) = nodal_force_patterns(self._corners)
         self._pg = SummedPattern(rg, cg, self.options["layout"].n_boxes)
         self._px = SummedPattern(rx, cx, 3 * n_p)
-        self.declare_partials("f_aero", "circulation", rows=self._pg.rows, cols=self._pg.cols)
-        self.declare_partials("f_aero", "x_aero", rows=self._px.rows, cols=self._px.cols)
+        # CSR: df_aero/dcirculation is applied in every sweep of the coupled loop
+        self._csr_g = CsrPartial(self._pg.rows, self._pg.cols, (3 * n_p, self.options["layout"].n_boxes))
+        self._csr_x = CsrPartial(self._px.rows, self._px.cols, (3 * n_p, 3 * n_p))
+        self.declare_partials("f_aero", "circulation", val=self._csr_g.matrix())
+        self.declare_partials("f_aero", "x_aero", val=self._csr_x.matrix())
         self.declare_partials("f_aero", "q")
         n_b = self.options["layout"].n_boxes
         self.declare_partials("delta_cp", "circulation", rows=np.arange(n_b), cols=np.arange(n_b))
@@ -59,7 +63,7 @@ class NormalForceLoads(om.ExplicitComponent):
         partials["delta_cp", "x_aero"] = (2.0 * gam[:, None] * (dw / g.area[:, None]
                                           - (g.width / g.area ** 2)[:, None] * da)).ravel()
         dg, dx, _ = nodal_force_partials(inputs["x_aero"], self._corners, inputs["circulation"], inputs["q"][0])
-        partials["f_aero", "circulation"] = self._pg.values(dg)
-        partials["f_aero", "x_aero"] = self._px.values(dx)
+        partials["f_aero", "circulation"] = self._csr_g.matrix(self._pg.values(dg))
+        partials["f_aero", "x_aero"] = self._csr_x.matrix(self._px.values(dx))
         partials["f_aero", "q"] = nodal_forces(inputs["x_aero"], self._corners, inputs["circulation"], 1.0,
                                                self.options["layout"].n_points).reshape(-1, 1)

@@ -2,6 +2,7 @@
 import numpy as np
 import openmdao.api as om
 
+from aeroelastic_components.csr_partial import CsrPartial
 from aeroelastic_components.layout import AeroLayout
 from .box_geometry import box_corner_indices, box_geometry, normal_jacobian, normal_jacobian_action_derivative
 from .lattice import freestream_direction, check_finite, _rows_cols_box_to_points
@@ -35,10 +36,13 @@ class NormalWash(om.ExplicitComponent):
 
     def setup_partials(self):
         rows, cols = _rows_cols_box_to_points(self._corners)
+        lay = self.options["layout"]
+        self._pattern = CsrPartial(rows, cols, (lay.n_boxes, 3 * lay.n_points))
         self.declare_partials("w", "alpha")
         names = ("x_aero0", "u_aero") if self.options["coupling"] == "linear" else ("x_aero",)
         for name in names:
-            self.declare_partials("w", name, rows=rows, cols=cols)
+            # CSR: dw/du_aero is applied in every sweep of the coupled loop
+            self.declare_partials("w", name, val=self._pattern.matrix())
 
     def _normal(self, inputs):
         if self.options["coupling"] == "linear":
@@ -64,8 +68,8 @@ class NormalWash(om.ExplicitComponent):
             x0, u = inputs["x_aero0"], inputs["u_aero"]
             jn = normal_jacobian(x0, self._corners)
             dj = normal_jacobian_action_derivative(x0, self._corners, u)
-            partials["w", "u_aero"] = -np.einsum("i,bik->bk", v, jn).ravel()
-            partials["w", "x_aero0"] = -np.einsum("i,bik->bk", v, jn + dj).ravel()
+            partials["w", "u_aero"] = self._pattern.matrix(-np.einsum("i,bik->bk", v, jn))
+            partials["w", "x_aero0"] = self._pattern.matrix(-np.einsum("i,bik->bk", v, jn + dj))
         else:
             jn = normal_jacobian(inputs["x_aero"], self._corners)
-            partials["w", "x_aero"] = -np.einsum("i,bik->bk", v, jn).ravel()
+            partials["w", "x_aero"] = self._pattern.matrix(-np.einsum("i,bik->bk", v, jn))

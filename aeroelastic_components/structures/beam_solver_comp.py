@@ -2,6 +2,7 @@
 import numpy as np
 import openmdao.api as om
 
+from aeroelastic_components.csr_partial import CsrPartial
 from ..layout import BeamLayout
 from .beam_element import PROP_ORDER
 from .beam_model import BeamModel, SparsePattern
@@ -63,12 +64,16 @@ class BeamSolver(om.ImplicitComponent):
         ne, nd = self.options["layout"].n_elements, m.n_dof
         pk, pp = m.pattern_K, m.pattern_P
         self.declare_partials("u_struct", "u_struct", rows=pk.rows, cols=pk.cols)
-        self.declare_partials("u_struct", "f_struct", rows=pp.rows, cols=pp.cols)
+        # CSR (csr_partial.CsrPartial): dR/df_struct is applied in every sweep of the coupled loop, the
+        # section and coordinate partials once per adjoint solve
+        self._csr_f = CsrPartial(pp.rows, pp.cols, (nd, nd))
+        self.declare_partials("u_struct", "f_struct", val=self._csr_f.matrix())
         self._lu = None
         self._lu_data = None
         self._pat_prop = SparsePattern(nd, ne, m.rop, m.dofs, np.repeat(np.arange(ne), 12).reshape(ne, 12))
+        self._csr_prop = CsrPartial(self._pat_prop.rows, self._pat_prop.cols, (nd, ne))
         for key in PROP_ORDER:
-            self.declare_partials("u_struct", key, rows=self._pat_prop.rows, cols=self._pat_prop.cols)
+            self.declare_partials("u_struct", key, val=self._csr_prop.matrix())
         if not self.options["coordinate_partials"]:
             return
         nodes = m.elements
@@ -76,7 +81,8 @@ class BeamSolver(om.ImplicitComponent):
         raw_rows = np.repeat(m.dofs[:, :, None], 6, axis=2)              # (ne, 12, 6)
         raw_cols = np.repeat(xcols[:, None, :], 12, axis=1)
         self._pat_x = SparsePattern(nd, 3 * self.options["layout"].n_nodes, m.rop, raw_rows, raw_cols)
-        self.declare_partials("u_struct", "x_struct0", rows=self._pat_x.rows, cols=self._pat_x.cols)
+        self._csr_x = CsrPartial(self._pat_x.rows, self._pat_x.cols, (nd, 3 * self.options["layout"].n_nodes))
+        self.declare_partials("u_struct", "x_struct0", val=self._csr_x.matrix())
         if m.hinge is not None:
             br = m.hinge_dofs[3]
             self.declare_partials("u_struct", "hinge_axis", rows=np.repeat(br, 3), cols=np.tile(np.arange(3), 3))
@@ -110,7 +116,7 @@ class BeamSolver(om.ImplicitComponent):
         w = m.weights(h)
         kvals = m.pattern_K.values(es.Ke, w, m.constraint_values(h))
         partials["u_struct", "u_struct"] = kvals
-        partials["u_struct", "f_struct"] = -m.pattern_P.values(np.ones(m.n_dof), w)
+        partials["u_struct", "f_struct"] = self._csr_f.matrix(-m.pattern_P.values(np.ones(m.n_dof), w))
         if self._lu is None or self._lu_data is None or not np.array_equal(self._lu_data, kvals):
             self._lu, self._lu_data = m.factorize(m.pattern_K.csc(kvals)), kvals.copy()
         u = outputs["u_struct"]
@@ -119,14 +125,14 @@ class BeamSolver(om.ImplicitComponent):
             dF = m.element_forces_dprops(es, u)
             for p, key in enumerate(PROP_ORDER):
                 if key not in frozen:
-                    partials["u_struct", key] = self._pat_prop.values(dF[p], w)
+                    partials["u_struct", key] = self._csr_prop.matrix(self._pat_prop.values(dF[p], w))
         if not self.options["coordinate_partials"]:
             return
         if "x_struct0" not in frozen:
             ue = m.element_u(u)
             dFx = m.element_cs_dx(inputs["x_struct0"], props, lambda e: np.einsum(
                 "nji,nj->ni", e.B, e.end_loads_B(ue)))                       # (ne, 12, 6)
-            partials["u_struct", "x_struct0"] = self._pat_x.values(dFx, w)
+            partials["u_struct", "x_struct0"] = self._csr_x.matrix(self._pat_x.values(dFx, w))
         if m.hinge is not None and "hinge_axis" not in frozen:
             partials["u_struct", "hinge_axis"] = m.residual_dh(u, inputs["f_struct"], es, h_in).ravel()
 

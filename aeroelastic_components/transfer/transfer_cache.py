@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from aeroelastic_components.csr_partial import CsrPartial
 from aeroelastic_components.transfer.transfer_derivatives import TransferDerivatives
 from aeroelastic_components.transfer.transfer_matrix import transfer_matrix
 
@@ -70,6 +71,7 @@ class DeclaredPattern:
 
     def __post_init__(self):
         self._index = None
+        self._csr = None
 
     @property
     def size(self):
@@ -90,12 +92,11 @@ class DeclaredPattern:
         return np.asarray(self._index_matrix()[rows, cols]).ravel().astype(int) - 1
 
     def csr(self, values=None):
-        """The partial as a CSR matrix on the declared sparsity; ``values`` in (rows, cols) order
-        (None: ones, the template to declare). OpenMDAO applies a CSR sub-Jacobian with scipy's
-        sparse product, 4-5x faster than its bincount over (rows, cols) for the loop's transfers."""
-        index = self._index_matrix()
-        data = np.ones(self.size) if values is None else np.asarray(values)[index.data - 1]
-        return sp.csr_matrix((data, index.indices, index.indptr), shape=self.shape)
+        """The partial as a CSR matrix on the declared sparsity (csr_partial.CsrPartial); ``values``
+        in (rows, cols) order (None: ones, the template to declare)."""
+        if self._csr is None:
+            self._csr = CsrPartial(self.rows, self.cols, self.shape)
+        return self._csr.matrix(values)
 
     def values(self, matrix):
         """Values of the sparse ``matrix`` at (rows, cols); RuntimeError if it has entries outside."""

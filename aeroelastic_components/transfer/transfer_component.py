@@ -69,12 +69,9 @@ class TransferComponent(om.ExplicitComponent):
             self._patterns = partial_patterns(self.options["aero_layout"], self.options["beam_layout"],
                                               self.options["method"], self._g_ref, self.options["pattern_margin"])
         for wrt in wrts:
-            pat = self._patterns[of, wrt]
-            if wrt == TRANSFERRED[of]:
-                # G or G^T: applied in every sweep of the coupled loop, so as CSR (DeclaredPattern.csr)
-                self.declare_partials(of, wrt, val=pat.csr())
-            else:
-                self.declare_partials(of, wrt, rows=pat.rows, cols=pat.cols)
+            # as CSR (DeclaredPattern.csr): G or G^T is applied in every sweep of the coupled loop, the
+            # coordinate partials once per adjoint solve
+            self.declare_partials(of, wrt, val=self._patterns[of, wrt].csr())
 
     def _coordinates(self, inputs):
         al, bl = self.options["aero_layout"], self.options["beam_layout"]
@@ -104,4 +101,4 @@ class TransferComponent(om.ExplicitComponent):
         for wrt in coords:
             if wrt not in maps:
                 maps[wrt] = deriv.contraction_map(of, wrt, self._patterns[of, wrt])
-            partials[of, wrt] = maps[wrt] @ state
+            partials[of, wrt] = self._patterns[of, wrt].csr(maps[wrt] @ state)
