@@ -14,15 +14,30 @@ G gives many derivatives at once:
   of its segment: one build per node and coordinate.
 
 Each build gives Im(G)/h = dG/dx_e(r) for every row r, where e(r) is the one perturbed
-coordinate row r depends on; contracting with u (or f) gives the Jacobians.
+coordinate row r depends on; contracting with u (or f) gives the Jacobians. The builds are kept as
+COO of their nonzero imaginary parts (no CSR assembly: they are only contracted).
 """
 import numpy as np
 import scipy.sparse as sp
 
 from aeroelastic_components.transfer.transfer_matrix import (
-    BeamSplineOptions, assemble, build_surface_blocks, check_array, check_coordinates, check_method)
+    BeamSplineOptions, build_surface_blocks, check_array, check_coordinates, check_method)
 
 STEP = 1e-30
+
+
+def _imaginary_part(blocks, aero_layout, beam_layout):
+    """Im(G) / STEP of a complex build as COO (global numbering), its nonzero entries only
+    (duplicates, the in-plane and spline parts of one entry, are summed where it is used)."""
+    rows, cols, vals = [], [], []
+    for surf in aero_layout.surfaces:
+        blk = blocks[surf.name]
+        nz = blk.vals.imag != 0.0
+        rows.append(blk.rows[nz] + 3 * aero_layout.point_slice(surf.name).start)
+        cols.append(blk.cols[nz] + 6 * beam_layout.segment(surf.name).first_node)
+        vals.append(blk.vals.imag[nz] / STEP)
+    return sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                         shape=(3 * aero_layout.n_points, 6 * beam_layout.n_nodes))
 
 
 class TransferDerivatives:
@@ -50,8 +65,8 @@ class TransferDerivatives:
         for j in range(3):
             xc = x_aero0.astype(complex)
             xc[:, j] += 1j * STEP
-            gi = assemble(build_surface_blocks(xc, x_struct0, *args), aero_layout, beam_layout).imag / STEP
-            self.aero_passes.append((sp.csr_matrix(gi), 3 * point_of_row + j))
+            gi = _imaginary_part(build_surface_blocks(xc, x_struct0, *args), aero_layout, beam_layout)
+            self.aero_passes.append((gi, 3 * point_of_row + j))
 
         # --- struct coordinates: colour groups of nodes per segment
         groups = {}
@@ -93,15 +108,15 @@ class TransferDerivatives:
             for j in range(3):
                 xc = x_struct0.astype(complex)
                 xc[perturbed, j] += 1j * STEP
-                gi = assemble(build_surface_blocks(x_aero0, xc, *args), aero_layout, beam_layout).imag / STEP
+                gi = _imaginary_part(build_surface_blocks(x_aero0, xc, *args), aero_layout, beam_layout)
                 coord = np.where(node_of_row >= 0, 3 * node_of_row + j, -1)
-                self.struct_passes.append((sp.csr_matrix(gi), coord))
+                self.struct_passes.append((gi, coord))
 
     @staticmethod
     def _contract_u(passes, u, shape):
         rows, cols, vals = [], [], []
         for gi, coord in passes:
-            v = gi @ u
+            v = np.bincount(gi.row, gi.data * u[gi.col], minlength=shape[0])
             keep = coord >= 0
             rows.append(np.nonzero(keep)[0])
             cols.append(coord[keep])
@@ -111,8 +126,7 @@ class TransferDerivatives:
     @staticmethod
     def _contract_f(passes, f, shape):
         rows, cols, vals = [], [], []
-        for gi, coord in passes:
-            c = gi.tocoo()
+        for c, coord in passes:
             e = coord[c.row]
             keep = e >= 0
             rows.append(c.col[keep])
@@ -130,10 +144,9 @@ class TransferDerivatives:
         """
         passes = self.aero_passes if wrt == "x_aero0" else self.struct_passes
         rows, cols, vals = [], [], []
-        for gi, coord in passes:
-            c = gi.tocoo()
+        for c, coord in passes:
             e = coord[c.row]
-            keep = (e >= 0) & (c.data != 0.0)
+            keep = e >= 0
             r, k, v, e = c.row[keep], c.col[keep], c.data[keep], e[keep]
             pos = position(r, e) if of == "u_aero" else position(k, e)
             if np.any(pos < 0):
