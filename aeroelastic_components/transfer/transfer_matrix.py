@@ -373,15 +373,50 @@ def surface_block(p, x_seg, name, method, spline_options):
     c_p = _dot(p - frame.x0, e_c)          # chordwise arm of the point from the axis
     i, hb, ht = _hermite_rows(s_p, frame.s_nodes, _dot(p.real - frame_real.x0, frame_real.e_s),
                               frame_real.s_nodes)
+    # attached values at the nodes through rigid arms e_k from node k to its axis projection:
+    # w_k = n.(t_k + r_k x e_k) = n.t_k + (e_k x n).r_k, th_k = e_c.r_k, phi_k = e_s.r_k
+    arm = frame.x0 + frame.s_nodes[:, None] * e_s - x_seg
+    exn = np.cross(arm, n)
+    if spline_options.local:
+        r_out, c_out, v_out = _local_spline_coo(i, hb, ht, c_p, n, e_c, e_s, exn)
+    else:
+        r_out, c_out, v_out = _global_spline_coo(i, hb, ht, c_p, n, e_c, e_s, exn, frame.s_nodes, spline_options)
+    rows = np.concatenate([r_in, r_out])
+    cols = np.concatenate([c_in, c_out])
+    vals = np.concatenate([v_in, v_out])
+    if spline_options.local:
+        depends = np.stack([a, a + 1, i, i + 1, np.zeros_like(a), np.full_like(a, nn - 1)], axis=1)
+    else:
+        depends = None
+    return SurfaceAttachment(rows, cols, vals, depends)
+
+
+def _local_spline_coo(i, hb, ht, c_p, n, e_c, e_s, exn):
+    """COO of the out-of-plane rows n (w(s) - c phi(s)) of the spline with rigid attachments:
+    each point on the nodes i, i + 1 of its interval, written out (no sparse products):
+    translations hb_w n, rotations hb_w (e_k x n) + hb_th e_c - c ht e_s (k = i, i + 1)."""
+    m = len(i)
+    node_w, node_th = hb[:, 0::2], hb[:, 1::2]                                           # (m, 2)
+    vals = np.empty((m, 2, 6), dtype=np.result_type(hb, exn, c_p))
+    vals[:, :, :3] = node_w[:, :, None] * n
+    vals[:, :, 3:] = (node_w[:, :, None] * exn[i[:, None] + np.arange(2)] + node_th[:, :, None] * e_c
+                      - (c_p[:, None] * ht)[:, :, None] * e_s)
+    v_out = vals[:, None, :, :] * n[None, :, None, None]                                 # (m, 3, 2, 6)
+    r_out = np.broadcast_to(3 * np.arange(m)[:, None, None, None] + np.arange(3)[None, :, None, None], v_out.shape)
+    c_out = np.broadcast_to(6 * (i[:, None, None, None] + np.arange(2)[None, None, :, None])
+                            + np.arange(6)[None, None, None, :], v_out.shape)
+    return r_out.ravel(), c_out.ravel(), v_out.ravel()
+
+
+def _global_spline_coo(i, hb, ht, c_p, n, e_c, e_s, exn, s_nodes, spline_options):
+    """COO of the out-of-plane rows of the spline with flexible attachments (DZ, DTHX, DTHY,
+    DTOR > 0): the spline's dofs from all attached values through the smoothing matrices."""
+    m, nn = len(i), len(s_nodes)
     pts = np.arange(m)
     wmat = sp.csr_matrix((hb.ravel(), (np.repeat(pts, 4), (2 * i[:, None] + np.arange(4)).ravel())),
                          shape=(m, 2 * nn))
     tmat = sp.csr_matrix(((-c_p[:, None] * ht).ravel(), (np.repeat(pts, 2), (i[:, None] + np.arange(2)).ravel())),
                          shape=(m, nn))
-    # attached values at the nodes through rigid arms e_k from node k to its axis projection:
-    # w_k = n.(t_k + r_k x e_k) = n.t_k + (e_k x n).r_k, th_k = e_c.r_k, phi_k = e_s.r_k
-    arm = frame.x0 + frame.s_nodes[:, None] * e_s - x_seg
-    exn = np.cross(arm, n)
     k6 = 6 * np.arange(nn)[:, None]
     ab_rows = np.concatenate([np.repeat(2 * np.arange(nn), 6), np.repeat(2 * np.arange(nn) + 1, 3)])
     ab_cols = np.concatenate([(k6 + np.arange(6)).ravel(), (k6 + 3 + np.arange(3)).ravel()])
@@ -394,22 +429,15 @@ def surface_block(p, x_seg, name, method, spline_options):
         comp = np.empty(2 * nn)
         comp[0::2] = spline_options.dz
         comp[1::2] = spline_options.dthx
-        a_b = sp.csr_matrix(_smoothing(_bending_stiffness(frame.s_nodes), comp)) @ a_b
+        a_b = sp.csr_matrix(_smoothing(_bending_stiffness(s_nodes), comp)) @ a_b
     if not spline_options.local_torsion:
         comp = np.full(nn, spline_options.dthy)
-        a_t = sp.csr_matrix(_smoothing(_torsion_stiffness(frame.s_nodes, 1.0 / spline_options.dtor), comp)) @ a_t
+        a_t = sp.csr_matrix(_smoothing(_torsion_stiffness(s_nodes, 1.0 / spline_options.dtor), comp)) @ a_t
     g = (wmat @ a_b + tmat @ a_t).tocoo()      # out-of-plane displacement w(s) - c phi(s), (m, 6 N)
     r_out = (3 * g.row[:, None] + np.arange(3)[None, :]).ravel()
     c_out = np.repeat(g.col, 3)
     v_out = (g.data[:, None] * n[None, :]).ravel()
-    rows = np.concatenate([r_in, r_out])
-    cols = np.concatenate([c_in, c_out])
-    vals = np.concatenate([v_in, v_out])
-    if spline_options.local:
-        depends = np.stack([a, a + 1, i, i + 1, np.zeros_like(a), np.full_like(a, nn - 1)], axis=1)
-    else:
-        depends = None
-    return SurfaceAttachment(rows, cols, vals, depends)
+    return r_out, c_out, v_out
 
 
 # --------------------------------------------------------------------------- whole model
