@@ -17,7 +17,8 @@ import numpy as np
 import openmdao.api as om
 
 from aeroelastic_components.aerodynamics import VortexLatticeAnalysis
-from aeroelastic_components.coupled_linear_solvers import BestIterateGMRES, LoopBlockGS, ZeroStartBlockGS
+from aeroelastic_components.coupled_linear_solvers import (BestIterateGMRES, LoopBlockGS, RefinedDirectSolver,
+                                                            ZeroStartBlockGS)
 from aeroelastic_components.loop_newton import LoopNewton
 from aeroelastic_components.flight_conditions import FlightConditions
 from aeroelastic_components.layout import AeroLayout, BeamLayout
@@ -42,10 +43,13 @@ class CouplingOptions:
     linear_solver    : 'lbgs' (the default: block Gauss-Seidel sweeps on the disciplines' own
                        factorisations, accelerated by GMRES, coupled_linear_solvers.LoopBlockGS),
                        'krylov' (OpenMDAO's ScipyKrylov-based GMRES preconditioned by one such sweep),
-                       'direct' (assembled sparse LU), or 'plain_bgs' (OpenMDAO's LinearBlockGS, plain
-                       sweeps: contract by ~q / q_div, for solver studies)
-    atol, rtol       : residual tolerances of the nonlinear solver (the norm mixes N of the load
-                       vectors with the beam residual / E; round-off leaves ~5e-8 on the finest seed model)
+                       'direct' (assembled sparse LU plus one step of iterative refinement), or
+                       'plain_bgs' (OpenMDAO's LinearBlockGS, plain sweeps: contract by ~q / q_div,
+                       for solver studies)
+    atol, rtol       : residual tolerances of the nonlinear solver. Newton's norm: the beam residual
+                       divided by q S (a relative load imbalance), the displacement transfer's by the
+                       semi-span (a relative displacement), the lattice's in its own units; round-off
+                       leaves ~1e-8 on the finest seed model
     maxiter          : nonlinear iterations allowed (None: 30 for Newton, 300 for block Gauss-Seidel)
     iprint           : solver print level (-1 silent, 0 errors, 1 convergence summary, 2 every iteration)
     """
@@ -69,7 +73,7 @@ class CouplingOptions:
 
 def _linear_solver(kind, iprint):
     if kind == "direct":
-        return om.DirectSolver(assemble_jac=True)
+        return RefinedDirectSolver(assemble_jac=True)
     if kind == "lbgs":
         # rtol on the block-scaled sweep update, atol on the first sweep (LoopBlockGS's test)
         return LoopBlockGS(maxiter=200, atol=1e-10, rtol=1e-10, iprint=iprint)
@@ -112,6 +116,10 @@ class AeroelasticCoupling(om.Group):
         self.options.declare("load_ref", types=(float, type(None)), default=None,
                              desc="load scale of the flight point (N, e.g. q S_ref): the beam residual is "
                                   "divided by it in solver norms, so atol is a relative load imbalance")
+        self.options.declare("length_ref", types=(float, type(None)), default=None,
+                             desc="length scale of the flight point (m, e.g. the semi-span): the displacement "
+                                  "transfer's residual (m) is divided by it in Newton's norm, so atol is a "
+                                  "displacement relative to the wing's size (loop_newton.LoopNewton norm_refs)")
         self.options.declare("x_aero0_ref", default=None, types=(np.ndarray, type(None)),
                              desc="jig aero points (n_points, 3) m: sparsity of the transfer partials")
         self.options.declare("x_struct0_ref", default=None, types=(np.ndarray, type(None)),
@@ -148,8 +156,10 @@ class AeroelasticCoupling(om.Group):
                            promotes_outputs=["u_struct"])
         if so.nonlinear_solver == "newton":
             # (LoopNewton: Newton that skips the partials w.r.t. the loop's external inputs)
+            norm_refs = {"disp_xfer.u_aero": opt["length_ref"]} if opt["length_ref"] and not opt["rigid"] else None
             self.nonlinear_solver = LoopNewton(solve_subsystems=True, maxiter=so.maxiter or 30, atol=so.atol,
-                                               rtol=so.rtol, iprint=so.iprint, err_on_non_converge=True)
+                                               rtol=so.rtol, iprint=so.iprint, err_on_non_converge=True,
+                                               norm_refs=norm_refs)
         else:
             self.nonlinear_solver = om.NonlinearBlockGS(maxiter=so.maxiter or 300, atol=so.atol, rtol=so.rtol,
                                                         iprint=so.iprint, use_aitken=so.nonlinear_solver == "nlbgs_aitken",
@@ -202,7 +212,7 @@ class StaticAeroelasticPoint(om.Group):
             self.nonlinear_solver = om.NewtonSolver(solve_subsystems=True, maxiter=20, atol=1e-9, rtol=1e-10,
                                                     iprint=so.iprint,
                                                     err_on_non_converge=True)
-            self.linear_solver = om.DirectSolver(assemble_jac=True)
+            self.linear_solver = RefinedDirectSolver(assemble_jac=True)
         self.add_subsystem("coupled", AeroelasticCoupling(**cpl), promotes=["*"])
         al = cpl["aero_layout"]
         has_wl = "winglet" in al.names

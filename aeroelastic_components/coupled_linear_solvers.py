@@ -4,6 +4,7 @@
 loop's external inputs (the default 'lbgs').
 ``ZeroStartBlockGS``: one block Gauss-Seidel sweep from zero, a fixed preconditioner for GMRES.
 ``BestIterateGMRES``: GMRES from x0 = 0 that always hands its iterate to Newton.
+``RefinedDirectSolver``: OpenMDAO's DirectSolver plus one step of iterative refinement.
 """
 import numpy as np
 import openmdao.api as om
@@ -252,3 +253,29 @@ class BestIterateGMRES(om.ScipyKrylov):
         elif info < 0:
             self.report_failure(f"Solver '{self.SOLVER}' on system '{system.pathname}': GMRES breakdown "
                                 f"(info={info}) after {self._iter_count} iterations.")
+
+
+class RefinedDirectSolver(om.DirectSolver):
+    """OpenMDAO's DirectSolver (sparse LU of the assembled Jacobian) plus one step of iterative
+    refinement, x += LU^-1 (b - J x), in both modes (Golub & Van Loan 2013, sec. 3.5.3).
+
+    The coupled Jacobian mixes blocks whose entries differ by ~10^10 (dense AIC, beam stiffness,
+    transfers in N and m), and the LU of it alone is accurate to only 4e-8 in CL(alpha) on the ATR 72
+    coarse model and 1e-8 in u_struct at 0.9 q_div, where the block solvers reach 1e-12. One
+    refinement step costs a product with the assembled matrix and a second triangular solve.
+    """
+
+    def solve(self, mode, rel_systems=None):
+        super().solve(mode, rel_systems)
+        system = self._system()
+        jac = system._get_assembled_jac()
+        if jac is None or getattr(self, "_lu", None) is None or system.under_complex_step:
+            return
+        matrix = jac.get_dr_do_matrix()
+        x_vec, b_vec = ((system._doutputs, system._dresiduals) if mode == "fwd"
+                        else (system._dresiduals, system._doutputs))
+        # AssembledJacobians are unscaled: refine in physical units, as DirectSolver solves
+        with system._unscaled_context(outputs=[system._doutputs], residuals=[system._dresiduals]):
+            x, b = x_vec.asarray(), b_vec.asarray()
+            residual = b - (matrix @ x if mode == "fwd" else matrix.T @ x)
+            x += self._lu.solve(residual, "N" if mode == "fwd" else "T")

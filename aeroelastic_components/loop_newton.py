@@ -1,4 +1,5 @@
 """LoopNewton: Newton on the coupled loop that leaves out the partials only total derivatives read."""
+import numpy as np
 import openmdao.api as om
 
 
@@ -14,11 +15,37 @@ class LoopNewton(om.NewtonSolver):
     from outside the loop. On the seed's finest model that is the O(n^2) AIC-derivative kernel
     (the jig is external in the linear formulation) and the coordinate partials of the transfers
     and the beam: one analysis of a model built for shape derivatives 0.66 -> 0.27 s.
+
+    Its convergence norm may divide chosen residuals by a reference (``norm_refs``): the loop passes
+    the semi-span for the displacement transfer's residual u_aero - G u_struct (m), which holds the
+    round-off of the beam solve (~1e-9 of the deflection: 1e-7 m in norm on the finest seed model,
+    where Newton's atol 1e-7 sat on it and Newton spun 2-6 extra iterations after a design change).
+    The linear solvers' norms are not changed.
     """
+
+    def _declare_options(self):
+        super()._declare_options()
+        self.options.declare("norm_refs", default=None, types=(dict, type(None)),
+                             desc="{output path relative to the solver's group: reference}: that output's "
+                                  "residual is divided by it in the convergence norm")
 
     def _setup_solvers(self, system, depth):
         super()._setup_solvers(system, depth)
         self._frozen = None
+        self._weights = None
+
+    def _iter_get_norm(self):
+        refs = self.options["norm_refs"]
+        if not refs:
+            return super()._iter_get_norm()
+        residuals = self._system()._residuals
+        if self._weights is None:
+            own = self._system().pathname + "."
+            self._weights = np.ones(len(residuals))
+            for name, start, stop in residuals.ranges():
+                if name[len(own):] in refs:
+                    self._weights[start:stop] = 1.0 / refs[name[len(own):]]
+        return float(np.linalg.norm(residuals.asarray() * self._weights))
 
     def _external_inputs(self):
         """[(component, frozenset of its input names fed from outside the loop)], once per setup."""

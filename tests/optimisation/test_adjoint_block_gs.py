@@ -4,7 +4,8 @@ independent solve of the same linear systems.
 
 References: OpenMDAO's own LinearBlockGS in forward mode (one solve per design variable, the
 external-input products in every sweep: the path LoopBlockGS changes only in reverse), run to
-rtol 1e-14; and OpenMDAO's DirectSolver, one sparse LU of the assembled coupled Jacobian. The model
+rtol 1e-14; and the 'direct' solver, one sparse LU of the assembled coupled Jacobian plus one step of
+iterative refinement (coupled_linear_solvers.RefinedDirectSolver). The model
 is the coarse ATR 72 wing-box model of test_totals_coupled.py with every design-variable kind:
 shape (twist, cant, winglet twist: through x_aero0 / x_struct0, external inputs of the loop),
 sizing (skin / spar thickness: through the section properties, external too) and flight
@@ -80,11 +81,11 @@ def test_adjoint_matches_direct_and_forward(coupling, monkeypatch):
     # measured 3e-11 against the converged forward sweeps
     assert err_fwd < 1e-9
     assert err_loop_fwd < 1e-9
-    # the assembled LU of the badly scaled coupled Jacobian is the least accurate of the three:
-    # 3.6e-9 (linear) and 3.3e-7 (nonlinear) from both block GS solutions, which agree with each
-    # other to 2e-11 (and on the ATR 72 coarse seed model a Richardson-extrapolated difference
-    # quotient of CL(alpha) sides with block GS: 2.7e-10 vs the LU's 4.6e-8)
-    assert err_direct < (1e-8 if coupling == "linear" else 1e-6)
+    # the assembled LU of the badly scaled coupled Jacobian alone was the least accurate of the three
+    # (3.6e-9 linear, 3.3e-7 nonlinear; on the ATR 72 coarse seed model a Richardson-extrapolated
+    # difference quotient of CL(alpha) sided with block GS: 2.7e-10 vs the LU's 4.6e-8); with one
+    # step of iterative refinement (RefinedDirectSolver) it agrees to 4e-11 / 2e-11
+    assert err_direct < 1e-9
     # one adjoint solve per response entry of the loop (10 entries: structural_mass does not reach it), each in
     # 7-9 sweeps (GMRES on the sweep map; plain sweeps contract by ~q / q_div = 0.1 and take the
     # ~log(1e-10)/log(0.1) = 10 the rate allows): not run to maxiter (200) as before

@@ -5,10 +5,15 @@ The O(n^2) AIC-derivative kernel is counted: an analysis of the linear (SOL 144)
 AIC sits on the jig (an external input), must not call it; compute_totals calls it once. In the
 nonlinear formulation the AIC moves with the loop's own u_aero: Newton needs the kernel and gets it.
 Totals after a design change (Newton linearised with stale external partials) must equal those of a
-fresh problem built at the new design.
+fresh problem built at the new design. Newton's norm measures the displacement-transfer residual
+against the semi-span (norm_refs): one Newton step per design on the finest seed model.
 """
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
+from openmdao.utils.assert_utils import assert_near_equal
 
 from aeroelastic_components.aerodynamics import vortex_kernels, vortex_lattice_solver
 from aeroelastic_components.static_model import FlightPoint
@@ -74,3 +79,44 @@ def test_totals_after_a_design_change_equal_a_fresh_problem(coupling):
     # both solves converge to rtol 1e-10 (LoopBlockGS) from Newton states converged to atol 1e-10:
     # the blocks agree to ~1e-10, a stale partial would be O(1) off
     assert worst < 1e-8
+
+
+def test_newton_norm_measures_u_aero_relative_to_the_semi_span():
+    """LoopNewton's norm: the u_aero residual (m) divided by the semi-span, the others as scaled
+    by OpenMDAO (the beam's by q S); computed here from the residual vector independently."""
+    prob = _problem("linear")
+    prob.run_model()
+    coupled = prob.model._get_subsystem("model.p.coupled")
+    newton = coupled.nonlinear_solver
+    span = prob.model.model.options["definition"].wing.semi_span
+    assert newton.options["norm_refs"] == {"disp_xfer.u_aero": span}
+    coupled._outputs.set_val(coupled._outputs.asarray() * (1.0 + 1e-3))       # a state off the solution
+    with coupled._scaled_context_all():
+        coupled._apply_nonlinear()
+        r = coupled._residuals
+        parts = {name.split(".")[-1]: r.asarray()[a:b].copy() for name, a, b in r.ranges()}
+        norm = newton._iter_get_norm()
+    expected = np.sqrt(sum(np.sum(v ** 2) for k, v in parts.items() if k != "u_aero")
+                       + np.sum((parts["u_aero"] / span) ** 2))
+    assert np.linalg.norm(parts["u_aero"]) > 0.0
+    assert_near_equal(norm, expected, 1e-12)
+
+
+def test_one_newton_step_per_design_on_the_finest_seed_model():
+    """The linear formulation is linear in the states: one Newton step must do, whatever the design.
+    On the finest seed model (3011 elements, 1800 boxes) the u_aero residual the beam's round-off
+    leaves after that step was 0.9-2.0e-7 m in norm, at atol 1e-7: Newton took 3, 4, 6 and 1
+    iterations for these four designs. Measured against the semi-span it is ~1e-8."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+    import bench_totals
+    prob, _ = bench_totals.build(0.005, "fine", "rev", "lbgs")
+    prob.run_model()
+    newton = prob.model._get_subsystem("model.case3.coupled").nonlinear_solver
+    base = {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
+    iterations = []
+    for k in range(4):
+        bench_totals.set_design(prob, k, base)
+        prob.run_model()
+        iterations.append(newton._iter_count)
+    print(f"\nNewton iterations per design: {iterations}")
+    assert iterations == [1, 1, 1, 1]
