@@ -14,7 +14,7 @@ class LoopNewton(om.NewtonSolver):
     whose partials keep their last values); during ``solve`` each gets the names of its inputs fed
     from outside the loop. On the seed's finest model that is the O(n^2) AIC-derivative kernel
     (the jig is external in the linear formulation) and the coordinate partials of the transfers
-    and the beam: one analysis of a model built for shape derivatives 0.66 -> 0.27 s.
+    and the beam: a re-solve (new alpha) of a model built for shape derivatives 0.66 -> 0.24 s.
 
     Its convergence norm may divide chosen residuals by a reference (``norm_refs``): the loop passes
     the semi-span for the displacement transfer's residual u_aero - G u_struct (m), which holds the

@@ -63,65 +63,9 @@ def horseshoe_velocity(px, py, pz, ax, ay, az, bx, by, bz):
 
 
 @njit(cache=True, fastmath=False)
-def _bound_grad(px, py, pz, ax, ay, az, bx, by, bz, nx, ny, nz):
-    """Gradients of n . v_bound w.r.t. r1 = p - a and r2 = p - b (6 values)."""
-    r1x, r1y, r1z = px - ax, py - ay, pz - az
-    r2x, r2y, r2z = px - bx, py - by, pz - bz
-    a = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-    b = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-    d = r1x * r2x + r1y * r2y + r1z * r2z
-    ab = a * b
-    if ab + d <= CORE * ab or ab == 0.0:
-        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    N = a + b
-    Dn = ab * (ab + d)
-    K = INV4PI * N / Dn
-    Ka = INV4PI * (1.0 / Dn - N * b * (2.0 * ab + d) / (Dn * Dn))
-    Kb = INV4PI * (1.0 / Dn - N * a * (2.0 * ab + d) / (Dn * Dn))
-    Kd = -INV4PI * N * ab / (Dn * Dn)
-    # t = n . (r1 x r2)
-    cx, cy, cz = r1y * r2z - r1z * r2y, r1z * r2x - r1x * r2z, r1x * r2y - r1y * r2x
-    t = nx * cx + ny * cy + nz * cz
-    # grad_r1 t = r2 x n ; grad_r2 t = n x r1
-    g1x = t * (Ka * r1x / a + Kd * r2x) + K * (r2y * nz - r2z * ny)
-    g1y = t * (Ka * r1y / a + Kd * r2y) + K * (r2z * nx - r2x * nz)
-    g1z = t * (Ka * r1z / a + Kd * r2z) + K * (r2x * ny - r2y * nx)
-    g2x = t * (Kb * r2x / b + Kd * r1x) + K * (ny * r1z - nz * r1y)
-    g2y = t * (Kb * r2y / b + Kd * r1y) + K * (nz * r1x - nx * r1z)
-    g2z = t * (Kb * r2z / b + Kd * r1z) + K * (nx * r1y - ny * r1x)
-    return g1x, g1y, g1z, g2x, g2y, g2z
-
-
-@njit(cache=True, fastmath=False)
-def _semi_grad(px, py, pz, qx, qy, qz, nx, ny, nz):
-    """Gradient of n . v_semi w.r.t. r = p - q (3 values)."""
-    rx, ry, rz = px - qx, py - qy, pz - qz
-    a = np.sqrt(rx * rx + ry * ry + rz * rz)
-    t = a - rx
-    if t <= CORE * a or a == 0.0:
-        return 0.0, 0.0, 0.0
-    L = INV4PI / (a * t)
-    s = ry * nz - rz * ny          # n . (e x r)
-    f = -L * L / INV4PI            # d L / d (a t) * ... : grad L = f * grad(a t)
-    h = (2.0 * a - rx) / a         # grad(a t) = h r - a e
-    return (s * f * (h * rx - a), L * nz + s * f * h * ry, -L * ny + s * f * h * rz)
-
-
-@njit(cache=True, fastmath=False)
-def horseshoe_normalwash_grad(px, py, pz, ax, ay, az, bx, by, bz, nx, ny, nz):
-    """Gradients of n . v_horseshoe(p; a, b) w.r.t. p, a and b (9 values)."""
-    g1x, g1y, g1z, g2x, g2y, g2z = _bound_grad(px, py, pz, ax, ay, az, bx, by, bz, nx, ny, nz)
-    sbx, sby, sbz = _semi_grad(px, py, pz, bx, by, bz, nx, ny, nz)
-    sax, say, saz = _semi_grad(px, py, pz, ax, ay, az, nx, ny, nz)
-    return (g1x + g2x + sbx - sax, g1y + g2y + sby - say, g1z + g2z + sbz - saz,
-            -g1x + sax, -g1y + say, -g1z + saz,
-            -g2x - sbx, -g2y - sby, -g2z - sbz)
-
-
-@njit(cache=True, fastmath=False)
 def _bound_vgrad(px, py, pz, ax, ay, az, bx, by, bz, nx, ny, nz):
-    """_bound and _bound_grad in one pass (shared distances): velocity (3) and the gradients of
-    n . v w.r.t. r1 = p - a and r2 = p - b (6)."""
+    """Velocity of the unit segment a -> b at p (as _bound) and the gradients of n . v w.r.t.
+    r1 = p - a and r2 = p - b, in one pass (9 values)."""
     r1x, r1y, r1z = px - ax, py - ay, pz - az
     r2x, r2y, r2z = px - bx, py - by, pz - bz
     a = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
@@ -149,7 +93,8 @@ def _bound_vgrad(px, py, pz, ax, ay, az, bx, by, bz, nx, ny, nz):
 
 @njit(cache=True, fastmath=False)
 def _semi_vgrad(px, py, pz, qx, qy, qz, nx, ny, nz):
-    """_semi and _semi_grad in one pass: velocity (3) and the gradient of n . v w.r.t. r = p - q (3)."""
+    """Velocity of the semi-infinite filament from q (as _semi) and the gradient of n . v w.r.t.
+    r = p - q, in one pass (6 values)."""
     rx, ry, rz = px - qx, py - qy, pz - qz
     a = np.sqrt(rx * rx + ry * ry + rz * rz)
     t = a - rx
@@ -164,8 +109,8 @@ def _semi_vgrad(px, py, pz, qx, qy, qz, nx, ny, nz):
 
 @njit(cache=True, fastmath=False)
 def horseshoe_velocity_grad(px, py, pz, ax, ay, az, bx, by, bz, nx, ny, nz):
-    """horseshoe_velocity and horseshoe_normalwash_grad in one pass (12 values: v, then the
-    gradients of n . v w.r.t. p, a and b), for the derivative kernel."""
+    """Velocity at p of a unit horseshoe (as horseshoe_velocity) and the gradients of its normalwash
+    n . v w.r.t. p, a and b, in one pass: 12 values (v, then the gradients), for the derivative kernel."""
     v1x, v1y, v1z, g1x, g1y, g1z, g2x, g2y, g2z = _bound_vgrad(px, py, pz, ax, ay, az, bx, by, bz, nx, ny, nz)
     v2x, v2y, v2z, sbx, sby, sbz = _semi_vgrad(px, py, pz, bx, by, bz, nx, ny, nz)
     v3x, v3y, v3z, sax, say, saz = _semi_vgrad(px, py, pz, ax, ay, az, nx, ny, nz)
