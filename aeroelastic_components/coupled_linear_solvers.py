@@ -83,13 +83,10 @@ class LoopBlockGS(om.LinearBlockGS):
     def _sweep(self, state, z):
         """S(z): one block Gauss-Seidel sweep from the carried state z (_carried_state entries;
         the others zero)."""
-        idx = self._carried_idx
-        full = np.zeros(len(state))
-        full[idx] = z
-        state.set_val(full)
+        self._set_carried(state, z)
         self._single_iteration()
         self._iter_count += 1
-        return state.asarray()[idx]
+        return state.asarray()[self._carried_idx]
 
     def _iterate(self):
         """GMRES on (I - T) z = c; leaves the solution in the carried state. False if there is
@@ -159,6 +156,7 @@ class LoopBlockGS(om.LinearBlockGS):
                                f"q is probably near the divergence pressure: use linear_solver='direct'")
 
     def _set_carried(self, state, z):
+        """state = z on the carried entries, zero elsewhere."""
         full = np.zeros(len(state))
         full[self._carried_idx] = z
         state.set_val(full)
