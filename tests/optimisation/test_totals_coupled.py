@@ -5,12 +5,14 @@ boxes, 4 x 4 winglet boxes, 24 + 6 beam elements, 3 twist control points), built
 ``geometry_partials=True``; one flight point at the seed's sea-level q = 11348.4 Pa, Mach 0.4,
 alpha 4 deg. Every (functional, design variable) block must satisfy, entry by entry,
 |J - J_fd| <= 1e-5 max|J_fd|_block + 1e-5 |J_fd| (``assert_check_totals``), J_fd being the
-plateau of a central-difference step study (h = 1e-2 ... 1e-5 x a reference magnitude,
+plateau of a central-difference step study (h = 1e-2, 3e-3, ... 1e-5 x a reference magnitude,
 ``totals_study.py``); fwd and rev must agree with each other to the same bound.
 
 Why the plateau and not one step: the truncation error falls as h^2 and the solver-tolerance error
-grows as 1/h (the reference analyses run with a direct linear solver at a tight Newton tolerance,
-see ``_problem``); the printed table shows both ends.
+grows as 1/h (the reference analyses run with a direct linear solver, Newton to the round-off
+floor, see ``_problem``); the printed table shows both ends. Steps at half decades: for the hinge
+moment w.r.t. the tip skin in the nonlinear coupling at cant 90 the plateau is narrower than a
+decade (truncation 1.9e-4 at 1e-2, round-off 1.3e-4 at 1e-4).
 """
 import numpy as np
 import pytest
@@ -44,10 +46,17 @@ def _problem(coupling, transfer, cant, mode, design=DESIGN, reference=False):
     Gauss-Seidel adjoint). The difference reference (``reference=True``): a direct linear solver and
     a tight Newton tolerance, so that each perturbed analysis is converged far below the change a
     1e-5 relative step makes (with atol = 1e-7 a 1e-5 change of a thickness can leave the state
-    unmoved: its first residual is already below atol)."""
-    kw = dict(linear_solver="direct", atol=1e-10, rtol=1e-15) if reference else {}
+    unmoved: its first residual is already below atol). The reference runs Newton to the residual's
+    round-off floor: 6 iterations with atol 1e-14, which it cannot meet (its non-convergence is not
+    an error there). Stopping at an atol instead leaves a state error that varies with the number of
+    steps a perturbed run takes: in the nonlinear coupling at cant 90 the differences of the hinge
+    moment w.r.t. the tip skin moved by 4e-5 from run to run at atol 1e-10."""
+    kw = dict(linear_solver="direct", atol=1e-14, rtol=1e-16) if reference else {}
     definition = coarse_definition(cant=cant, coupling=coupling, transfer=transfer, **kw)
     prob = model_problem(definition, [POINT], mode=mode, design_vars=design)
+    if reference:
+        prob.model._get_subsystem("model.p.coupled").nonlinear_solver.options.set(maxiter=6,
+                                                                                    err_on_non_converge=False)
     prob.set_val("twist_cp", TWIST_CP)
     prob.set_val("winglet_twist", WINGLET_TWIST)
     prob.run_model()
@@ -61,7 +70,7 @@ def _check(coupling, transfer, cant, functionals, design):
     x_ref = {"twist_cp": 1.0, "cant": 1.0, "winglet_twist": 1.0, "p.alpha": 1.0, "p.q": POINT.q,
              "p.mach": POINT.mach, "t_skin": float(np.mean(prob.get_val("t_skin"))),
              "t_spar": float(np.mean(prob.get_val("t_spar")))}
-    study, steps = central_difference_study(prob, functionals, design, x_ref, steps=(1e-2, 1e-3, 1e-4, 1e-5))
+    study, steps = central_difference_study(prob, functionals, design, x_ref, steps=(1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5))
     print(f"\n{coupling} / {transfer} / cant {cant}: error of J_fwd per relative step, and of fwd & rev vs the plateau")
     worst = compare_totals(J["fwd"], J["rev"], study, steps, rtol=1e-5, atol_rel=1e-5)
     print(f"worst relative block error {worst:.2e}")
