@@ -18,11 +18,10 @@ class CsrPartial:
         self.cols = np.asarray(cols, dtype=np.int64).ravel()
         self.shape = tuple(shape)
         # position (+1) of each stored CSR entry in (rows, cols) order
-        index = sp.csr_matrix((np.arange(1, self.rows.size + 1), (self.rows, self.cols)), shape=self.shape)
-        if index.nnz != self.rows.size:
+        self._index = sp.csr_matrix((np.arange(1, self.rows.size + 1), (self.rows, self.cols)), shape=self.shape)
+        if self._index.nnz != self.rows.size:
             raise ValueError(f"CsrPartial: the sparsity {self.shape} repeats (row, col) entries")
-        self._order = index.data - 1
-        self._indices, self._indptr = index.indices, index.indptr
+        self._order = self._index.data - 1
 
     @property
     def size(self):
@@ -32,4 +31,10 @@ class CsrPartial:
         """The partial as a CSR matrix; ``values`` (nnz,) in (rows, cols) order (None: ones, the
         template to declare with ``declare_partials(of, wrt, val=...)``)."""
         data = np.ones(self.size) if values is None else np.asarray(values).ravel()[self._order]
-        return sp.csr_matrix((data, self._indices, self._indptr), shape=self.shape)
+        return sp.csr_matrix((data, self._index.indices, self._index.indptr), shape=self.shape)
+
+    def position(self, rows, cols):
+        """Index of each (rows[i], cols[i]) in (rows, cols) order, -1 where it is not declared."""
+        if len(rows) == 0:
+            return np.zeros(0, dtype=int)
+        return np.asarray(self._index[rows, cols]).ravel().astype(int) - 1

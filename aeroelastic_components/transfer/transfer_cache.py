@@ -70,33 +70,29 @@ class DeclaredPattern:
     wrt: str
 
     def __post_init__(self):
-        self._index = None
         self._csr = None
 
     @property
     def size(self):
         return len(self.rows)
 
-    def _index_matrix(self):
-        """CSR matrix holding, at each declared entry, its position in (rows, cols) plus one."""
-        if self._index is None:
-            self._index = sp.csr_matrix((np.arange(1, self.size + 1), (self.rows, self.cols)), shape=self.shape)
-            if self._index.nnz != self.size:
-                raise RuntimeError(f"d{self.of}/d{self.wrt}: the declared sparsity repeats entries")
-        return self._index
+    def _partial(self):
+        """The CsrPartial of this sparsity (built once): positions and CSR values."""
+        if self._csr is None:
+            try:
+                self._csr = CsrPartial(self.rows, self.cols, self.shape)
+            except ValueError:
+                raise RuntimeError(f"d{self.of}/d{self.wrt}: the declared sparsity repeats entries") from None
+        return self._csr
 
     def __call__(self, rows, cols):
         """Index of each (rows[i], cols[i]) in the declared sparsity, -1 where it is not declared."""
-        if len(rows) == 0:
-            return np.zeros(0, dtype=int)
-        return np.asarray(self._index_matrix()[rows, cols]).ravel().astype(int) - 1
+        return self._partial().position(rows, cols)
 
     def csr(self, values=None):
         """The partial as a CSR matrix on the declared sparsity (csr_partial.CsrPartial); ``values``
         in (rows, cols) order (None: ones, the template to declare)."""
-        if self._csr is None:
-            self._csr = CsrPartial(self.rows, self.cols, self.shape)
-        return self._csr.matrix(values)
+        return self._partial().matrix(values)
 
     def values(self, matrix):
         """Values of the sparse ``matrix`` at (rows, cols); RuntimeError if it has entries outside."""
