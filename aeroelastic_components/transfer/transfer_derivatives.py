@@ -21,7 +21,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from aeroelastic_components.transfer.transfer_matrix import (
-    BeamSplineOptions, build_surface_blocks, check_array, check_coordinates, check_method)
+    BeamSplineOptions, build_surface_blocks, check_array, check_coordinates, check_method, global_blocks)
 
 STEP = 1e-30
 
@@ -30,12 +30,11 @@ def _imaginary_part(blocks, aero_layout, beam_layout):
     """Im(G) / STEP of a complex build as COO (global numbering), its nonzero entries only
     (duplicates, the in-plane and spline parts of one entry, are summed where it is used)."""
     rows, cols, vals = [], [], []
-    for surf in aero_layout.surfaces:
-        blk = blocks[surf.name]
-        nz = blk.vals.imag != 0.0
-        rows.append(blk.rows[nz] + 3 * aero_layout.point_slice(surf.name).start)
-        cols.append(blk.cols[nz] + 6 * beam_layout.segment(surf.name).first_node)
-        vals.append(blk.vals.imag[nz] / STEP)
+    for r, c, v in global_blocks(blocks, aero_layout, beam_layout):
+        nz = v.imag != 0.0
+        rows.append(r[nz])
+        cols.append(c[nz])
+        vals.append(v.imag[nz] / STEP)
     return sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
                          shape=(3 * aero_layout.n_points, 6 * beam_layout.n_nodes))
 

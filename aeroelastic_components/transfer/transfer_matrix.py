@@ -454,16 +454,18 @@ def build_surface_blocks(x_aero0, x_struct0, aero_layout, beam_layout, method="r
     return blocks
 
 
-def assemble(blocks, aero_layout, beam_layout):
-    """Global CSR G (3 n_points, 6 n_nodes) from per-surface blocks."""
-    rows, cols, vals = [], [], []
+def global_blocks(blocks, aero_layout, beam_layout):
+    """Yield each surface block's rows, cols (global numbering of G, 3 n_points x 6 n_nodes) and vals."""
     for surf in aero_layout.surfaces:
         blk = blocks[surf.name]
-        rows.append(blk.rows + 3 * aero_layout.point_slice(surf.name).start)
-        cols.append(blk.cols + 6 * beam_layout.segment(surf.name).first_node)
-        vals.append(blk.vals)
-    g = sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                      shape=(3 * aero_layout.n_points, 6 * beam_layout.n_nodes)).tocsr()
+        yield (blk.rows + 3 * aero_layout.point_slice(surf.name).start,
+               blk.cols + 6 * beam_layout.segment(surf.name).first_node, blk.vals)
+
+
+def assemble(blocks, aero_layout, beam_layout):
+    """Global CSR G (3 n_points, 6 n_nodes) from per-surface blocks."""
+    rows, cols, vals = (np.concatenate(part) for part in zip(*global_blocks(blocks, aero_layout, beam_layout)))
+    g = sp.coo_matrix((vals, (rows, cols)), shape=(3 * aero_layout.n_points, 6 * beam_layout.n_nodes)).tocsr()
     g.sum_duplicates()
     return g
 
