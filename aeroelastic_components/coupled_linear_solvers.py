@@ -10,6 +10,8 @@ import numpy as np
 import openmdao.api as om
 from scipy.sparse.linalg import LinearOperator, gmres
 
+from aeroelastic_components.loop_newton import fed_by
+
 
 class LoopBlockGS(om.LinearBlockGS):
     """Block Gauss-Seidel sweeps on the disciplines' own factorisations, accelerated by GMRES.
@@ -58,10 +60,9 @@ class LoopBlockGS(om.LinearBlockGS):
         if adjoint not in self._carried:
             system = self._system()
             vec = system._dinputs if adjoint else system._doutputs
-            sources = system._problem_meta["model_ref"]()._conn_global_abs_in2out
-            own = system.pathname + "."
+            internal = fed_by(system)
             idx = np.concatenate([np.arange(start, stop) for name, start, stop in vec.ranges()
-                                  if not adjoint or sources[name].startswith(own)])
+                                  if not adjoint or internal(name)])
             block = np.zeros(len(vec), dtype=int)
             for b, sub in enumerate(system._subsystems_myproc):
                 block[(sub._dinputs if adjoint else sub._doutputs)._parent_slice] = b

@@ -3,6 +3,13 @@ import numpy as np
 import openmdao.api as om
 
 
+def fed_by(system):
+    """Predicate on absolute input names: is the input's source an output of ``system`` (the loop)?"""
+    sources = system._problem_meta["model_ref"]()._conn_global_abs_in2out
+    own = system.pathname + "."
+    return lambda abs_input: sources.get(abs_input, "").startswith(own)
+
+
 class LoopNewton(om.NewtonSolver):
     """Newton whose linearisations skip the partials w.r.t. the loop's external inputs.
 
@@ -51,14 +58,13 @@ class LoopNewton(om.NewtonSolver):
         """[(component, frozenset of its input names fed from outside the loop)], once per setup."""
         if self._frozen is None:
             system = self._system()
-            sources = system._problem_meta["model_ref"]()._conn_global_abs_in2out
-            own = system.pathname + "."
+            internal = fed_by(system)
             self._frozen = []
             for comp in system.system_iter(recurse=True):
                 if not hasattr(comp, "frozen_inputs") or not hasattr(comp, "_var_abs2meta"):
                     continue
                 names = frozenset(abs_name[len(comp.pathname) + 1:] for abs_name in comp._var_abs2meta["input"]
-                                  if not sources.get(abs_name, "").startswith(own))
+                                  if not internal(abs_name))
                 self._frozen.append((comp, names))
         return self._frozen
 
