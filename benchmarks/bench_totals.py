@@ -99,6 +99,21 @@ def set_design(prob, k, base):
     prob.set_val("case3.mach", 0.4 + 0.5 * s)
 
 
+def time_iterations(prob, move):
+    """Medians over N_RUNS optimiser iterations k: move(k) sets a design, then run_model and
+    compute_totals are timed. Returns (analysis s, totals s)."""
+    t_an, t_tot = [], []
+    for k in range(N_RUNS):
+        move(k)
+        t0 = time.perf_counter()
+        prob.run_model()
+        t1 = time.perf_counter()
+        prob.compute_totals()
+        t_an.append(t1 - t0)
+        t_tot.append(time.perf_counter() - t1)
+    return float(np.median(t_an)), float(np.median(t_tot))
+
+
 def bench(element_size, boxes, linear_solver, modes=("fwd", "rev", "auto")):
     """Per mode: N_RUNS optimiser iterations (a new design, run_model, compute_totals), medians;
     and the re-solve of one design at a new alpha (AIC, G and the beam factorisation cached)."""
@@ -111,17 +126,8 @@ def bench(element_size, boxes, linear_solver, modes=("fwd", "rev", "auto")):
             row["auto"] = prob._mode
             continue
         base = {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
-        t_an, t_tot = [], []
-        for k in range(N_RUNS):
-            set_design(prob, k, base)
-            t0 = time.perf_counter()
-            prob.run_model()
-            t1 = time.perf_counter()
-            prob.compute_totals()
-            t_an.append(t1 - t0)
-            t_tot.append(time.perf_counter() - t1)
-        row["analysis"] = min(row.get("analysis", np.inf), float(np.median(t_an)))
-        row[mode] = float(np.median(t_tot))
+        t_an, row[mode] = time_iterations(prob, lambda k: set_design(prob, k, base))
+        row["analysis"] = min(row.get("analysis", np.inf), t_an)
         alpha = [8.0]
 
         def resolve():
@@ -248,17 +254,10 @@ def oas_comparison():
             prob, alpha_name, cl_name, twist_name = build_fn(nx, ny)
             prob.run_model()                                    # warm-up
             prob.compute_totals()
-            t_an, t_rev = [], []
-            for k in range(N_RUNS):                             # optimiser iterations: twist and alpha move
+            def move(k, prob=prob, twist_name=twist_name, alpha_name=alpha_name):   # twist and alpha move
                 prob.set_val(twist_name, np.linspace(0.5, -0.5, 5) * (k + 1))
                 prob.set_val(alpha_name, RECT["alpha"] + 0.1 * (k + 1), units="deg")
-                t0 = time.perf_counter()
-                prob.run_model()
-                t1 = time.perf_counter()
-                prob.compute_totals()
-                t_an.append(t1 - t0)
-                t_rev.append(time.perf_counter() - t1)
-            t_an, t_rev = float(np.median(t_an)), float(np.median(t_rev))
+            t_an, t_rev = time_iterations(prob, move)
             rows[label] = (t_an, t_rev)
             print(f"{nx:>3d} x {ny:<3d} {label:>16s} {float(prob.get_val(cl_name)[0]):8.4f} {t_an:10.3f} "
                   f"{t_rev:7.3f} {t_rev / t_an:7.2f}", flush=True)
