@@ -147,7 +147,8 @@ class LoopBlockGS(om.LinearBlockGS):
         self._set_carried(state, z)
         if res_norm <= target:
             if self.options["iprint"] >= 1 and system.comm.rank == 0:
-                print(f"{self._solver_info.prefix}{self.SOLVER} {self._mode} converged in {self._iter_count + 1} sweeps")
+                print(f"{self._solver_info.prefix}{self.SOLVER} {self._mode} converged in "
+                      f"{self._iter_count + 1} sweeps")
             return True
         if not adjoint:                        # an inexact Newton step: Newton's own test decides
             self._convergence_failure()

@@ -199,7 +199,8 @@ class StaticAeroelasticModel(om.Group):
             q = pt.q if pt.q is not None else dynamic_pressure(isa(pt.altitude)[1], pt.mach)
             load_ref = float(max(q, 1.0) * d.wing.area)
             self.add_subsystem(pt.name, StaticAeroelasticPoint(
-                coupling=dict(coupling, load_ref=load_ref, length_ref=float(d.wing.semi_span)), flight_input="q" if pt.q is not None else "altitude",
+                coupling=dict(coupling, load_ref=load_ref, length_ref=float(d.wing.semi_span)),
+                flight_input="q" if pt.q is not None else "altitude",
                 safety_factor=float(d.safety_factor), trim=pt.lift_target is not None), promotes_inputs=shared)
 
 

@@ -80,6 +80,7 @@ def _bound_vgrad(px, py, pz, ax, ay, az, bx, by, bz, nx, ny, nz):
     Ka = INV4PI * (1.0 / Dn - N * b * (2.0 * ab + d) / (Dn * Dn))
     Kb = INV4PI * (1.0 / Dn - N * a * (2.0 * ab + d) / (Dn * Dn))
     Kd = -INV4PI * N * ab / (Dn * Dn)
+    # t = n . (r1 x r2); grad_r1 t = r2 x n, grad_r2 t = n x r1
     cx, cy, cz = r1y * r2z - r1z * r2y, r1z * r2x - r1x * r2z, r1x * r2y - r1y * r2x
     t = nx * cx + ny * cy + nz * cz
     g1x = t * (Ka * r1x / a + Kd * r2x) + K * (r2y * nz - r2z * ny)
@@ -101,9 +102,9 @@ def _semi_vgrad(px, py, pz, qx, qy, qz, nx, ny, nz):
     if t <= CORE * a or a == 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     L = INV4PI / (a * t)
-    s = ry * nz - rz * ny
-    f = -L * L / INV4PI
-    h = (2.0 * a - rx) / a
+    s = ry * nz - rz * ny          # n . (e x r)
+    f = -L * L / INV4PI            # grad L = f grad(a t)
+    h = (2.0 * a - rx) / a         # grad(a t) = h r - a e
     return 0.0, -rz * L, ry * L, s * f * (h * rx - a), L * nz + s * f * h * ry, -L * ny + s * f * h * rz
 
 
@@ -300,8 +301,8 @@ def trefftz_drag_gradients(py, pz, my, mz, vy, vz, vgam, pgam):
 
     Returns d D / d (py, pz) (n_p, 2), d D / d (vy, vz) (n_v, 2) and d D / d vgam (n_v,),
     with (my, mz) and pgam held fixed. One pass over the (point, vortex) pairs: the points are
-    split into TREFFTZ_BLOCKS blocks, one per parallel iteration, each summing its vortex gradients into its own
-    row of a (blocks, n_v) buffer (no race, no (n_p, n_v) temporary), summed at the end.
+    split into TREFFTZ_BLOCKS blocks, one per parallel iteration, each summing its vortex gradients
+    into its own row of a (blocks, n_v) buffer (no race, no (n_p, n_v) temporary), summed at the end.
     """
     n = py.shape[0]
     m = vy.shape[0]

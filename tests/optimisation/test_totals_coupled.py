@@ -70,7 +70,8 @@ def _check(coupling, transfer, cant, functionals, design):
     x_ref = {"twist_cp": 1.0, "cant": 1.0, "winglet_twist": 1.0, "p.alpha": 1.0, "p.q": POINT.q,
              "p.mach": POINT.mach, "t_skin": float(np.mean(prob.get_val("t_skin"))),
              "t_spar": float(np.mean(prob.get_val("t_spar")))}
-    study, steps = central_difference_study(prob, functionals, design, x_ref, steps=(1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5))
+    study, steps = central_difference_study(prob, functionals, design, x_ref,
+                                            steps=(1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5))
     print(f"\n{coupling} / {transfer} / cant {cant}: error of J_fwd per relative step, and of fwd & rev vs the plateau")
     worst = compare_totals(J["fwd"], J["rev"], study, steps, rtol=1e-5, atol_rel=1e-5)
     print(f"worst relative block error {worst:.2e}")
