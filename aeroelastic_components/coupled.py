@@ -209,9 +209,9 @@ class StaticAeroelasticPoint(om.Group):
                                                       desc="angle of attack that trims lift to lift_target"),
                                promotes=["*"])
             # the balance residual is the relative lift error (BalanceComp normalize=True)
-            self.nonlinear_solver = om.NewtonSolver(solve_subsystems=True, maxiter=20, atol=1e-9, rtol=1e-10,
-                                                    iprint=so.iprint,
-                                                    err_on_non_converge=True)
+            # (LoopNewton: its linearisations skip the partials w.r.t. the point's external inputs)
+            self.nonlinear_solver = LoopNewton(solve_subsystems=True, maxiter=20, atol=1e-9, rtol=1e-10,
+                                               iprint=so.iprint, err_on_non_converge=True)
             self.linear_solver = RefinedDirectSolver(assemble_jac=True)
         self.add_subsystem("coupled", AeroelasticCoupling(**cpl), promotes=["*"])
         al = cpl["aero_layout"]

@@ -70,10 +70,11 @@ class LoopNewton(om.NewtonSolver):
 
     def solve(self):
         frozen = self._external_inputs()
+        outer = [comp.frozen_inputs for comp, _ in frozen]     # a LoopNewton around this one (trim)
         for comp, names in frozen:
             comp.frozen_inputs = names
         try:
             super().solve()
         finally:
-            for comp, _ in frozen:
-                comp.frozen_inputs = frozenset()
+            for (comp, _), names in zip(frozen, outer):
+                comp.frozen_inputs = names
