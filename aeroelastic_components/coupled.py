@@ -20,6 +20,7 @@ from aeroelastic_components.aerodynamics import VortexLatticeAnalysis
 from aeroelastic_components.coupled_linear_solvers import (BestIterateGMRES, LoopBlockGS, RefinedDirectSolver,
                                                             ZeroStartBlockGS)
 from aeroelastic_components.loop_newton import LoopNewton
+from aeroelastic_components.trim_linear_solver import TrimBorderedSolver
 from aeroelastic_components.flight_conditions import FlightConditions
 from aeroelastic_components.layout import AeroLayout, BeamLayout
 from aeroelastic_components.structures import (AL2024, BeamInternalLoads, BeamSolver, BeamStress, Material,
@@ -172,7 +173,7 @@ class StaticAeroelasticPoint(om.Group):
 
     Flight inputs: ``mach`` and either ``altitude`` (m, ISA; ``flight_input='altitude'``) or ``q``
     (Pa; ``flight_input='q'``), and ``alpha`` (deg) — or, with ``trim=True``, ``lift_target`` (N):
-    then alpha is solved (Newton with a direct solve of the point's Jacobian) so that lift equals it.
+    then alpha is solved (Newton around the loop, alpha eliminated: TrimBorderedSolver) so that lift equals it.
     Adds to the coupling outputs: ``hinge_moment_structural`` (the moment the hinge spring or
     actuator carries), ``root_bending_moment`` (2,), ``element_loads``,
     ``translation``/``rotation`` along the beam, ``max_translation``, ``tip_displacement``, and,
@@ -210,9 +211,11 @@ class StaticAeroelasticPoint(om.Group):
                                promotes=["*"])
             # the balance residual is the relative lift error (BalanceComp normalize=True)
             # (LoopNewton: its linearisations skip the partials w.r.t. the point's external inputs)
+            # converged on the lift error alone: the loop's own Newton converges the rest (solve_subsystems)
             self.nonlinear_solver = LoopNewton(solve_subsystems=True, maxiter=20, atol=1e-9, rtol=1e-10,
-                                               iprint=so.iprint, err_on_non_converge=True)
-            self.linear_solver = RefinedDirectSolver(assemble_jac=True)
+                                               iprint=so.iprint, err_on_non_converge=True, max_sub_solves=20,
+                                               norm_only=("trim.alpha",))
+            self.linear_solver = TrimBorderedSolver()
         self.add_subsystem("coupled", AeroelasticCoupling(**cpl), promotes=["*"])
         al = cpl["aero_layout"]
         has_wl = "winglet" in al.names

@@ -27,7 +27,10 @@ class LoopNewton(om.NewtonSolver):
     the semi-span for the displacement transfer's residual u_aero - G u_struct (m), which holds the
     round-off of the beam solve (~1e-9 of the deflection: 1e-7 m in norm on the finest seed model,
     where Newton's atol 1e-7 sat on it and Newton spun 2-6 extra iterations after a design change).
-    The linear solvers' norms are not changed.
+    The linear solvers' norms are not changed. A Newton around a loop that its own Newton converges
+    (the trim: solve_subsystems) may measure only the residual it alone drives (``norm_only``: the
+    balance's relative lift error); the others then hold the inner solver's tolerance and the
+    round-off of the explicit outputs (element loads ~1e-6 N m), which an absolute atol cannot meet.
     """
 
     def _declare_options(self):
@@ -35,23 +38,36 @@ class LoopNewton(om.NewtonSolver):
         self.options.declare("norm_refs", default=None, types=(dict, type(None)),
                              desc="{output path relative to the solver's group: reference}: that output's "
                                   "residual is divided by it in the convergence norm")
+        self.options.declare("norm_only", default=None, types=(tuple, type(None)),
+                             desc="output paths relative to the solver's group whose residuals alone make up "
+                                  "the convergence norm (the others are converged by the subsystems' own "
+                                  "solvers: needs solve_subsystems)")
 
     def _setup_solvers(self, system, depth):
         super()._setup_solvers(system, depth)
+        if self.options["norm_only"] is not None and not (
+                self.options["solve_subsystems"] and self.options["max_sub_solves"] >= self.options["maxiter"]):
+            raise ValueError(f"LoopNewton on '{system.pathname}': norm_only needs solve_subsystems=True "
+                             f"and max_sub_solves >= maxiter (every iteration re-solves the subsystems)")
         self._frozen = None
         self._weights = None
 
     def _iter_get_norm(self):
-        refs = self.options["norm_refs"]
-        if not refs:
-            return super()._iter_get_norm()
+        refs, only = self.options["norm_refs"] or {}, self.options["norm_only"]
+        if (not refs and only is None) or (only is not None and self._system().under_complex_step):
+            return super()._iter_get_norm()      # (no subsystem solves under complex step)
         residuals = self._system()._residuals
         if self._weights is None:
             own = self._system().pathname + "."
-            self._weights = np.ones(len(residuals))
+            self._weights = np.ones(len(residuals)) if only is None else np.zeros(len(residuals))
             for name, start, stop in residuals.ranges():
-                if name[len(own):] in refs:
-                    self._weights[start:stop] = 1.0 / refs[name[len(own):]]
+                local = name[len(own):]
+                if only is not None and local in only:
+                    self._weights[start:stop] = 1.0
+                if local in refs:
+                    self._weights[start:stop] = 1.0 / refs[local]
+            if only is not None and not self._weights.any():
+                raise ValueError(f"LoopNewton on '{self._system().pathname}': norm_only {only} names no output")
         return float(np.linalg.norm(residuals.asarray() * self._weights))
 
     def _external_inputs(self):

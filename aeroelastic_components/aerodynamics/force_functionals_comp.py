@@ -123,23 +123,25 @@ class AeroForceFunctionals(om.ExplicitComponent):
         n_p = lay.n_points
         eL, deL = self._lift_dir(inputs["alpha"][0])
         lift = np.sum(f @ eL)
+        # 1 / (q S); at q = 0, where compute sets CL = CM = 0, their partials are zero too (not inf)
+        inv_qs = 1.0 / (q * s) if np.real(q) > 0 else 0.0 * q
         partials["lift", "f_aero"] = np.tile(eL, n_p)[None, :]
         partials["lift", "alpha"] = np.sum(f @ deL)
-        partials["CL", "f_aero"] = np.tile(eL, n_p)[None, :] / (q * s)
-        partials["CL", "alpha"] = np.sum(f @ deL) / (q * s)
-        partials["CL", "q"] = -lift / (q * q * s)
-        partials["CL", "s_ref"] = -lift / (q * s * s)
+        partials["CL", "f_aero"] = np.tile(eL, n_p)[None, :] * inv_qs
+        partials["CL", "alpha"] = np.sum(f @ deL) * inv_qs
+        partials["CL", "q"] = -lift * inv_qs ** 2 * s
+        partials["CL", "s_ref"] = -lift * inv_qs / s
         r = x - inputs["moment_ref"]
         my = np.sum(r[:, 2] * f[:, 0] - r[:, 0] * f[:, 2])
-        den = q * s * c
+        inv_den = inv_qs / c
         dmy_df = np.stack([r[:, 2], 0.0 * r[:, 1], -r[:, 0]], axis=1)
         dmy_dx = np.stack([-f[:, 2], 0.0 * f[:, 1], f[:, 0]], axis=1)
-        partials["CM", "f_aero"] = dmy_df.reshape(1, -1) / den
-        partials["CM", "x_aero"] = dmy_dx.reshape(1, -1) / den
-        partials["CM", "moment_ref"] = -np.sum(dmy_dx, axis=0)[None, :] / den
-        partials["CM", "q"] = -my / (den * q)
-        partials["CM", "s_ref"] = -my / (den * s)
-        partials["CM", "c_ref"] = -my / (den * c)
+        partials["CM", "f_aero"] = dmy_df.reshape(1, -1) * inv_den
+        partials["CM", "x_aero"] = dmy_dx.reshape(1, -1) * inv_den
+        partials["CM", "moment_ref"] = -np.sum(dmy_dx, axis=0)[None, :] * inv_den
+        partials["CM", "q"] = -my * inv_den * inv_qs * s
+        partials["CM", "s_ref"] = -my * inv_den / s
+        partials["CM", "c_ref"] = -my * inv_den / c
         n_s = len(lay.surfaces)
         dsf = np.zeros((n_s, 3, n_p, 3))
         dsm_df = np.zeros((n_s, 3, n_p, 3), dtype=x.dtype)
