@@ -70,7 +70,8 @@ def collect(prob, name, rigid=False):
 
 def newton_iterations(prob, name):
     """Nonlinear iterations of the coupled loop of point ``name`` in the last run (0 for rigid)."""
-    sub = prob.model._get_subsystem(f"model.{name}.coupled")
+    sub = (prob.model._get_subsystem(f"model.{name}.coupled")
+           or prob.model._get_subsystem(f"model.{name}.trim.coupled"))      # a lift-trimmed point
     return int(getattr(sub.nonlinear_solver, "_iter_count", 0))
 
 

@@ -17,6 +17,7 @@ import numpy as np
 import openmdao.api as om
 
 from aeroelastic_components.aerodynamics import VortexLatticeAnalysis
+from aeroelastic_components.aerodynamics.total_lift_comp import TotalLift
 from aeroelastic_components.coupled_linear_solvers import (BestIterateGMRES, LoopBlockGS, RefinedDirectSolver,
                                                             ZeroStartBlockGS)
 from aeroelastic_components.loop_newton import LoopNewton
@@ -203,21 +204,27 @@ class StaticAeroelasticPoint(om.Group):
             self.add_subsystem("flight", FlightConditions(), promotes_inputs=["altitude", "mach"],
                                promotes_outputs=["q", "rho", "v"])
         self.set_input_defaults("mach", 0.4)
-        if opt["trim"]:
-            # alpha is the state of lift(alpha) - lift_target = 0, solved by Newton around the loop
-            self.add_subsystem("trim", om.BalanceComp("alpha", units="deg", val=3.0, lhs_name="lift",
-                                                      rhs_name="lift_target", eq_units="N",
-                                                      desc="angle of attack that trims lift to lift_target"),
-                               promotes=["*"])
-            # the balance residual is the relative lift error (BalanceComp normalize=True)
-            # (LoopNewton: its linearisations skip the partials w.r.t. the point's external inputs)
-            # converged on the lift error alone: the loop's own Newton converges the rest (solve_subsystems)
-            self.nonlinear_solver = LoopNewton(solve_subsystems=True, maxiter=20, atol=1e-9, rtol=1e-10,
-                                               iprint=so.iprint, err_on_non_converge=True, max_sub_solves=20,
-                                               norm_only=("trim.alpha",))
-            self.linear_solver = TrimBorderedSolver()
-        self.add_subsystem("coupled", AeroelasticCoupling(**cpl), promotes=["*"])
         al = cpl["aero_layout"]
+        if opt["trim"]:
+            # alpha is the state of lift(alpha) - lift_target = 0, solved by Newton around the loop and
+            # the lift alone (the other functionals follow the trim: not linearised in its iterations)
+            trim = self.add_subsystem("trim", om.Group(), promotes=["*"])
+            trim.add_subsystem("balance", om.BalanceComp("alpha", units="deg", val=3.0, lhs_name="trim_lift",
+                                                         rhs_name="lift_target", eq_units="N",
+                                                         desc="angle of attack that trims lift to lift_target"),
+                               promotes=["*"])
+            trim.add_subsystem("coupled", AeroelasticCoupling(**cpl), promotes=["*"])
+            trim.add_subsystem("lift", TotalLift(n_points=al.n_points, lift_name="trim_lift"),
+                               promotes=["*"])
+            # converged on the balance residual, the relative lift error (BalanceComp normalize=True),
+            # alone: the loop's own Newton converges the rest (solve_subsystems). LoopNewton: its
+            # linearisations skip the partials w.r.t. the point's external inputs
+            trim.nonlinear_solver = LoopNewton(solve_subsystems=True, maxiter=20, atol=1e-9, rtol=1e-10,
+                                               iprint=so.iprint, err_on_non_converge=True, max_sub_solves=20,
+                                               norm_only=("balance.alpha",))
+            trim.linear_solver = TrimBorderedSolver(state_system="balance")
+        else:
+            self.add_subsystem("coupled", AeroelasticCoupling(**cpl), promotes=["*"])
         has_wl = "winglet" in al.names
         hinge_in = []
         if so.coupling == "nonlinear" and has_wl and has_hinge and not rigid:

@@ -29,7 +29,7 @@ class TrimBorderedSolver(om.LinearBlockGS):
 
     def _declare_options(self):
         super()._declare_options()
-        self.options.declare("state_system", default="trim", types=str,
+        self.options.declare("state_system", default="balance", types=str,
                              desc="name of the balance subsystem whose single output is eliminated")
         self.options.undeclare("use_aitken")
         self.options.undeclare("maxiter")

@@ -46,7 +46,7 @@ def build(element_size, boxes, baseline):
         prob.model.add_constraint(r, upper=1e30)
     prob.setup(mode="rev")
     if baseline:
-        prob.model._get_subsystem("model.case3").linear_solver = RefinedDirectSolver(assemble_jac=True)
+        prob.model._get_subsystem("model.case3.trim").linear_solver = RefinedDirectSolver(assemble_jac=True)
     set_flight_points(prob, [POINT])
     return prob, d
 
@@ -68,7 +68,7 @@ def bench(element_size, boxes, baseline):
     prob.run_model()                                            # warm-up (compiles, builds patterns)
     prob.compute_totals()
     base = {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
-    newton = prob.model._get_subsystem("model.case3").nonlinear_solver
+    newton = prob.model._get_subsystem("model.case3.trim").nonlinear_solver
     t_an, t_rev, iters = [], [], []
     for k in range(N_RUNS):
         move(prob, k, base)
@@ -85,7 +85,7 @@ def bench(element_size, boxes, baseline):
     fw = d.folding_wing()
     return dict(elements=fw.beam_layout.n_elements, boxes=fw.aero_layout.n_boxes, analysis=np.median(t_an),
                 rev=np.median(t_rev), iters=int(np.median(iters)), alpha=prob.get_val("case3.alpha")[0],
-                dcl=J["case3.CL", "case3.lift_target"][0, 0])
+                dcdi=J["case3.CDi", "case3.lift_target"][0, 0])
 
 
 def main(quick=False, baseline=False):
@@ -94,13 +94,13 @@ def main(quick=False, baseline=False):
     print(f"trimmed case 3 (lift {LIFT_TARGET / 1e3:.1f} kN, half wing); medians of {N_RUNS} optimiser iterations; "
           f"point linear solver: TrimBorderedSolver ('bordered') or RefinedDirectSolver ('assembled LU')")
     print(f"{'elements':>8s} {'boxes':>6s} {'solver':>13s} {'analysis s':>10s} {'Newton it':>9s} {'rev totals s':>12s} "
-          f"{'alpha deg':>9s} {'dCL/dL_target 1/N':>18s}")
+          f"{'alpha deg':>9s} {'dCDi/dL_target 1/N':>18s}")
     for h in sizes:
         for boxes in ("coarse", "fine"):
             for solver in solvers:
                 r = bench(h, boxes, solver != "bordered")
                 print(f"{r['elements']:8d} {r['boxes']:6d} {solver:>13s} {r['analysis']:10.3f} {r['iters']:9d} "
-                      f"{r['rev']:12.3f} {r['alpha']:9.4f} {r['dcl']:18.6e}", flush=True)
+                      f"{r['rev']:12.3f} {r['alpha']:9.4f} {r['dcdi']:18.6e}", flush=True)
 
 
 if __name__ == "__main__":

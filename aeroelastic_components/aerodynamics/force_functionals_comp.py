@@ -18,6 +18,13 @@ import numpy as np
 import openmdao.api as om
 
 from aeroelastic_components.layout import AeroLayout
+
+
+def lift_direction(alpha_deg):
+    """e_L = (-sin a, 0, cos a) and d e_L / d alpha (per deg), alpha in deg (complex-safe)."""
+    a = alpha_deg * (np.pi / 180.0)
+    return (np.array([-np.sin(a), 0.0 * a, np.cos(a)]),
+            np.array([-np.cos(a), 0.0 * a, -np.sin(a)]) * (np.pi / 180.0))
 from .box_geometry import box_corner_indices, _cross, _dot, _skew
 
 
@@ -72,12 +79,6 @@ class AeroForceFunctionals(om.ExplicitComponent):
             self.declare_partials("winglet_normal_force", ["f_aero", "x_aero"])
             self.declare_partials("hinge_moment", ["f_aero", "x_aero", "hinge_point", "hinge_axis"])
 
-    @staticmethod
-    def _lift_dir(alpha):
-        a = alpha * (np.pi / 180.0)
-        return (np.array([-np.sin(a), 0.0 * a, np.cos(a)]),
-                np.array([-np.cos(a), 0.0 * a, -np.sin(a)]) * (np.pi / 180.0))
-
     def _winglet_normal(self, x):
         P = x[self._wcorners]
         c = _cross(P[:, 3] - P[:, 0], P[:, 1] - P[:, 2])
@@ -92,7 +93,7 @@ class AeroForceFunctionals(om.ExplicitComponent):
             raise ValueError(f"q must be a finite dynamic pressure >= 0 Pa, got {q!r}")
         if not np.real(s) > 0.0 or not np.real(c) > 0.0:
             raise ValueError(f"s_ref and c_ref must be > 0, got s_ref={s!r}, c_ref={c!r}")
-        eL, _ = self._lift_dir(inputs["alpha"][0])
+        eL, _ = lift_direction(inputs["alpha"][0])
         r = x - inputs["moment_ref"]
         m = _cross(r, f)
         outputs["lift"] = np.sum(f @ eL)
@@ -121,7 +122,7 @@ class AeroForceFunctionals(om.ExplicitComponent):
         f, x = inputs["f_aero"], inputs["x_aero"]
         q, s, c = inputs["q"][0], inputs["s_ref"][0], inputs["c_ref"][0]
         n_p = lay.n_points
-        eL, deL = self._lift_dir(inputs["alpha"][0])
+        eL, deL = lift_direction(inputs["alpha"][0])
         lift = np.sum(f @ eL)
         # 1 / (q S); at q = 0, where compute sets CL = CM = 0, their partials are zero too (not inf)
         inv_qs = 1.0 / (q * s) if np.real(q) > 0 else 0.0 * q

@@ -29,11 +29,11 @@ def _problem(mode, direct=False, reference=False, cant=45.0, coupling="linear", 
     kw = dict(linear_solver="direct", atol=1e-14, rtol=1e-16) if reference else {}
     prob = model_problem(coarse_definition(cant=cant, coupling=coupling, **kw), [POINT], mode=mode,
                          design_vars=design)
-    point = prob.model._get_subsystem("model.p")
+    point = prob.model._get_subsystem("model.p.trim")
     if direct:
         point.linear_solver = RefinedDirectSolver(assemble_jac=True)
     if reference:
-        prob.model._get_subsystem("model.p.coupled").nonlinear_solver.options.set(maxiter=6,
+        prob.model._get_subsystem("model.p.trim.coupled").nonlinear_solver.options.set(maxiter=6,
                                                                                     err_on_non_converge=False)
         point.nonlinear_solver.options.set(atol=1e-16, rtol=1e-16, maxiter=6, err_on_non_converge=False)
     prob.set_val("twist_cp", [1.0, 0.5, -1.0])
@@ -76,7 +76,7 @@ def test_trim_newton_converges_quadratically():
     # the bordered step is the exact Newton step of the point: from alpha 4 deg to 150 kN the relative
     # lift errors fall as e_{k+1} ~ C e_k^2 (C bounded) until round-off
     prob = model_problem(coarse_definition(cant=45.0), [POINT], design_vars=DESIGN)
-    newton = prob.model._get_subsystem("model.p").nonlinear_solver
+    newton = prob.model._get_subsystem("model.p.trim").nonlinear_solver
     norms = []
     record = newton._iter_get_norm
     newton._iter_get_norm = lambda: norms.append(record()) or norms[-1]
@@ -106,7 +106,7 @@ def test_analysis_after_totals_equals_a_fresh_one():
     prob.set_val("cant", 50.0)
     prob.set_val("t_skin", 1.05 * prob.get_val("t_skin"))
     prob.run_model()
-    iterations = prob.model._get_subsystem("model.p").nonlinear_solver._iter_count
+    iterations = prob.model._get_subsystem("model.p.trim").nonlinear_solver._iter_count
     fresh = model_problem(coarse_definition(cant=50.0), [POINT], design_vars=DESIGN)
     fresh.set_val("twist_cp", [1.0, 0.5, -1.0])
     fresh.set_val("t_skin", prob.get_val("t_skin"))
