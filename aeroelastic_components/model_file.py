@@ -4,7 +4,7 @@
                  root -> tip), chordwise_boxes, spanwise_boxes, elastic_axis, thickness_to_chord
     [winglet]    optional: span, root_chord, tip_chord, le_sweep_deg, cant_deg, twist_deg, toe_deg,
                  chordwise_boxes, spanwise_boxes, hinge_stiffness (N m/rad or "locked"),
-                 thickness_to_chord
+                 thickness_to_chord, twist_mode ("incidence" | "twisting", geometry.planform)
     [structure]  section ("paper" | "wingbox" | "explicit"), material ("al2024" or a table of
                  E, G, nu, rho, yield_stress), element_size (m) or elements = {wing = n, winglet = n},
                  wingbox parameters (front_spar, rear_spar, skin_thickness and spar_thickness as
@@ -106,6 +106,7 @@ SCHEMA = {
         "chordwise_boxes": (_integer(1, 200), 10), "spanwise_boxes": (_integer(1, 2000), 20),
         "hinge_stiffness": (_hinge_stiffness, math.inf),
         "thickness_to_chord": (_number(0.01, 0.4), 0.12),
+        "twist_mode": (_choice("incidence", "twisting"), "incidence"),
     },
     "structure": {
         "section": (_choice("paper", "wingbox", "explicit"), "wingbox"),

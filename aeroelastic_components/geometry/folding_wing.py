@@ -9,22 +9,27 @@ Wing, in its own frame (x aft, eta along the span in the dihedral plane, zeta no
     twist theta(eta) about the spanwise axis through the elastic-axis point (nose-up):
         X = x_ea + d cos(theta),  Z = -d sin(theta)
     global: x = X, y = eta cos(Gamma) - Z sin(Gamma), z = eta sin(Gamma) + Z cos(Gamma)
-Winglet, in its own frame (H along its span, perpendicular to the fold line, Zw normal),
-    leading edge from the wing tip leading edge, incidence iota = twist - toe about its span
-    axis through each section's elastic-axis point, then rotated about the fold line
-    (the streamwise line through the wing tip, direction +x) by phi; with psi = Gamma + phi:
-        x = x_ea_w + d cos(iota)
-        y = b cos(Gamma) + H cos(psi) - Zw sin(psi)
-        z = b sin(Gamma) + H sin(psi) + Zw cos(psi),     Zw = -d sin(iota)
-The fold line and the winglet frame are fixed in the jig: the wing's twist does not turn the
-hinge axis (it stays +x as the seed's streamwise fold), and the winglet incidence is its own
-(winglet_twist - winglet_toe), not added to the wing tip twist. At cant 0 the winglet root
-edge coincides with the wing tip edge when that incidence equals the wing tip twist (both
-sections rotate about the spanwise direction through the same elastic-axis point);
-otherwise the incidence steps at the fold, as for a separately actuated winglet.
-Beam nodes lie on the elastic axes (d = 0): twist does not move them; the winglet nodes
-move with cant only. Hinge point = wing tip elastic-axis point, hinge axis = +x (a positive
-rotation about it increases cant, for any dihedral).
+Fold line: through the wing tip elastic-axis point p_h along a_h = R_Gamma (cos theta_f, 0,
+-sin theta_f), theta_f = 0 (winglet twist_mode 'incidence': the seed's streamwise fold, +x) or the
+wing tip station's twist theta_t ('twisting': along the twisted tip chord). The winglet frame:
+e1 = a_h, e_s = R_Gamma (0, 1, 0) (the wing's span direction in its dihedral plane), n = e1 x e_s
+= R_Gamma (sin theta_f, 0, cos theta_f) (d e1 / d theta_f = -n, d n / d theta_f = e1).
+Winglet, in that frame (s along the fold line from p_h, H along its span, Zw normal): leading
+edge from the wing tip leading edge, incidence iota(H) = (twist - toe) r(H) about its span axis
+through each section's elastic-axis point, r = 1 ('incidence': the whole winglet) or H / span
+('twisting': 0 at the fold), then rotated about the fold line by phi (cant):
+    s = x_ea_w(H) - x_ea_tip + d cos(iota),   Zw = -d sin(iota)
+    x = p_h + s e1 + H (cos(phi) e_s + sin(phi) n) + Zw (-sin(phi) e_s + cos(phi) n)
+(at theta_f = 0, with psi = Gamma + phi: x = x_ea_w + d cos(iota), y = b cos(Gamma) + H cos(psi)
+- Zw sin(psi), z = b sin(Gamma) + H sin(psi) + Zw cos(psi)).
+'incidence': the winglet incidence is its own, not added to the wing tip twist; at cant 0 the
+root edge coincides with the wing tip edge when it equals the tip twist, otherwise the sections
+step at the fold (an all-moving winglet), and at high cant the stepped root chord reaches into
+the wing tip boxes, which the lattice check rejects. 'twisting': the root section is the wing tip
+section at every cant and twist (the surfaces meet on the hinge line and never cross).
+Beam nodes lie on the elastic axes (d = 0): twist does not move the wing's; the winglet nodes
+move with cant and ('twisting') with the fold line. Hinge point = wing tip elastic-axis point,
+hinge axis = a_h (a positive rotation about it increases cant, for any dihedral).
 
 Beam topology (``BeamLayout``): wing nodes 0..n_w from the root (clamped) to the tip, then the
 coincident hinge pair (n_w, n_w + 1), then the winglet nodes n_w + 1 .. n_w + 1 + n_wl.
@@ -185,6 +190,8 @@ class FoldingWing:
                       chain with ``twist_weights()`` (station j = column index of the grid)
             'cant', 'iota' : (n_winglet_points, 3) d x / d cant and d x / d incidence (per deg)
                       of the winglet points (d/d winglet_twist = d/d iota, d/d toe = -d/d iota)
+            'fold_twist' : (n_winglet_points, 3) d x / d theta_f (per deg) of the winglet points;
+                      chain with ``twist_weights()[-1]`` where the fold follows the tip twist
         """
         twist_cp, cant, winglet_twist, winglet_toe = self._defaults(twist_cp, cant, winglet_twist, winglet_toe)
         w, wl = self.wing, self.winglet
@@ -210,36 +217,68 @@ class FoldingWing:
             c, _, x_ea = self._winglet_lines(h)
             xi = np.linspace(0.0, 1.0, wl.chordwise_boxes + 1)[:, None]
             d = (xi - w.elastic_axis) * c[None, :]
-            iota = (winglet_twist - winglet_toe) * DEG
+            ramp = (h / wl.span if wl.twist_mode == "twisting" else np.ones_like(h))[None, :]
+            iota = (winglet_twist - winglet_toe) * DEG * ramp
             ci, si = np.cos(iota), np.sin(iota)
-            psi = gam + cant * DEG
-            cp_, sp_ = np.cos(psi), np.sin(psi)
-            H = np.broadcast_to(h[None, :], d.shape)
-            Zw = -d * si
-            b = w.semi_span
-            X = x_ea[None, :] + d * ci
-            y = b * cg + H * cp_ - Zw * sp_
-            z = b * sg + H * sp_ + Zw * cp_
-            parts.append(np.stack([X, y, z], axis=-1).reshape(-1, 3))
+            H = np.broadcast_to(h[None, :], d.shape).reshape(-1)
+            s_fold = (x_ea[None, :] - self._wing_lines(w.semi_span)[2] + d * ci).reshape(-1)
+            Zw = (-d * si).reshape(-1)
+            theta_f = self.fold_twist(twist_cp)
+            xl, dl = self._place_winglet(s_fold, H, Zw, cant, theta_f)
+            parts.append(xl)
             if derivatives:
-                dcant = np.stack([np.zeros_like(y), -H * sp_ - Zw * cp_, H * cp_ - Zw * sp_],
-                                 axis=-1).reshape(-1, 3) * DEG
-                dZw = -d * ci * DEG
-                diota = np.stack([-d * si * DEG, -dZw * sp_, dZw * cp_], axis=-1).reshape(-1, 3)
+                e1 = self._fold_frame(theta_f)[0]
+                d_s, d_zw = (-d * si * ramp * DEG).reshape(-1), (-d * ci * ramp * DEG).reshape(-1)
+                diota = d_s[:, None] * e1 + d_zw[:, None] * dl["zw_dir"]
         x = np.concatenate(parts, axis=0)
         if not derivatives:
             return x
         out = {"twist": dwing}
         if wl is not None:
-            out["cant"] = dcant
-            out["iota"] = diota
+            out["cant"], out["fold_twist"], out["iota"] = dl["cant"], dl["fold_twist"], diota
         return x, out
 
+    # ------------------------------------------------------------------ fold line
+    @property
+    def fold_follows_twist(self):
+        """True if the fold line turns with the wing tip twist (winglet twist_mode 'twisting')."""
+        return self.winglet is not None and self.winglet.twist_mode == "twisting"
+
+    def fold_twist(self, twist_cp=None):
+        """theta_f, deg: the wing tip station's twist ('twisting', = the last control point) or 0."""
+        twist_cp = np.asarray(self.wing.twist_deg if twist_cp is None else twist_cp)
+        tip = self.twist_weights()[-1] @ twist_cp
+        return tip if self.fold_follows_twist else 0.0 * tip
+
+    def _fold_frame(self, theta_f):
+        """Unit vectors (3,) of the winglet frame at fold-line twist theta_f (deg): e1 along the fold
+        line (aft), e_s the wing's span direction, n = e1 x e_s (module doc)."""
+        gam, t = self.wing.dihedral_deg * DEG, theta_f * DEG
+        cg, sg, ct, st = np.cos(gam), np.sin(gam), np.cos(t), np.sin(t)
+        return (np.array([ct, st * sg, -st * cg]), np.array([0.0 * ct, cg + 0.0 * ct, sg + 0.0 * ct]),
+                np.array([st, -ct * sg, ct * cg]))
+
+    def _place_winglet(self, s_fold, H, Zw, cant, theta_f):
+        """Winglet points from frame coordinates (n,) each: x = p_h + s e1 + H (cos phi e_s +
+        sin phi n) + Zw (-sin phi e_s + cos phi n); and d x / d cant, d x / d theta_f (per deg),
+        the Zw direction (-sin phi e_s + cos phi n)."""
+        e1, e_s, n = self._fold_frame(theta_f)
+        phi = cant * DEG
+        cp, sp = np.cos(phi), np.sin(phi)
+        h_dir, zw_dir = cp * e_s + sp * n, -sp * e_s + cp * n
+        x = (self._hinge_point()[None, :] + s_fold[:, None] * e1 + H[:, None] * h_dir + Zw[:, None] * zw_dir)
+        d_cant = (H[:, None] * zw_dir - Zw[:, None] * h_dir) * DEG
+        # d e1 / d theta = -n, d n / d theta = e1, e_s fixed
+        d_tip = (-s_fold[:, None] * n + (H * sp + Zw * cp)[:, None] * e1) * DEG
+        return x, {"cant": d_cant, "fold_twist": d_tip, "zw_dir": zw_dir}
+
     # ------------------------------------------------------------------ beam line
-    def x_struct0(self, cant=None, derivatives=False):
+    def x_struct0(self, cant=None, derivatives=False, twist_cp=None):
         """Beam nodes on the elastic axes, shape (n_nodes, 3), m (wing, hinge pair, winglet).
 
-        Returns also d x_struct0 / d cant (per deg), shape (n_nodes, 3), if ``derivatives``.
+        twist_cp (default: wing.twist_deg) turns the fold line and with it the winglet nodes where
+        the fold follows the tip twist. Returns also, if ``derivatives``, {'cant': d x_struct0 / d
+        cant, 'fold_twist': d x_struct0 / d theta_f}, per deg, each (n_nodes, 3).
         """
         w, wl = self.wing, self.winglet
         if wl is not None:
@@ -253,36 +292,41 @@ class FoldingWing:
         eta = np.linspace(0.0, w.semi_span, seg.last_node - seg.first_node + 1)
         x_ea = self._wing_lines(eta)[2]
         parts = [np.stack([x_ea, eta * cg, eta * sg], axis=-1)]
-        dparts = [np.zeros_like(parts[0])]
+        d_cant, d_fold = [np.zeros_like(parts[0])], [np.zeros_like(parts[0])]
         if wl is not None:
             seg = self.beam_layout.segment("winglet")
             h = np.linspace(0.0, wl.span, seg.last_node - seg.first_node + 1)
-            x_ea = self._winglet_lines(h)[2]
-            psi = gam + cant * DEG
-            b = w.semi_span
-            parts.append(np.stack([x_ea, b * cg + h * np.cos(psi), b * sg + h * np.sin(psi)], axis=-1))
-            dparts.append(np.stack([np.zeros_like(h), -h * np.sin(psi), h * np.cos(psi)], axis=-1) * DEG)
+            s_fold = self._winglet_lines(h)[2] - self._wing_lines(w.semi_span)[2]
+            xl, dl = self._place_winglet(s_fold, h, np.zeros_like(h), cant, self.fold_twist(twist_cp))
+            parts.append(xl)
+            d_cant.append(dl["cant"])
+            d_fold.append(dl["fold_twist"])
         x = np.concatenate(parts, axis=0)
         if derivatives:
-            return x, np.concatenate(dparts, axis=0)
+            return x, {"cant": np.concatenate(d_cant, axis=0), "fold_twist": np.concatenate(d_fold, axis=0)}
         return x
 
-    @property
-    def hinge_point(self):
-        """(3,) point of the fold line on the wing tip elastic axis, m (None without winglet)."""
-        if self.winglet is None:
-            return None
+    def _hinge_point(self):
         w = self.wing
         gam = w.dihedral_deg * DEG
         x_ea = self._wing_lines(w.semi_span)[2]
         return np.array([x_ea, w.semi_span * np.cos(gam), w.semi_span * np.sin(gam)])
 
     @property
+    def hinge_point(self):
+        """(3,) point of the fold line on the wing tip elastic axis, m (None without winglet)."""
+        return None if self.winglet is None else self._hinge_point()
+
+    def fold_axis(self, twist_cp=None, derivatives=False):
+        """(3,) unit vector of the fold line (aft) at twist_cp (default: wing.twist_deg); a positive
+        rotation about it increases cant. With ``derivatives`` also d axis / d theta_f, per deg."""
+        e1, _, n = self._fold_frame(self.fold_twist(twist_cp))
+        return (e1, -n * DEG) if derivatives else e1
+
+    @property
     def hinge_axis(self):
-        """(3,) unit vector of the fold line; a positive rotation about it increases cant."""
-        if self.winglet is None:
-            return None
-        return np.array([1.0, 0.0, 0.0])
+        """(3,) fold-line unit vector at the planform's twist (None without winglet)."""
+        return None if self.winglet is None else self.fold_axis()
 
     # ------------------------------------------------------------------ sections
     def element_midspan(self):

@@ -26,6 +26,9 @@ Winglet
     ``toe_deg`` is the same rotation in the literature's toe-out convention (leading edge
     away from the wing, i.e. nose-down in the winglet frame), so the winglet incidence is
     ``twist_deg - toe_deg``. Both rotate each section about its elastic-axis point.
+    ``twist_mode='twisting'`` instead turns the fold line with the wing tip twist (along the
+    twisted tip chord) and grows the incidence linearly from 0 at the fold to its value at the
+    winglet tip: a twisting winglet whose root section stays the wing tip section.
 """
 from dataclasses import dataclass
 
@@ -41,6 +44,7 @@ TWIST_LIMIT_DEG = 45.0
 and its boxes degenerate; beyond 45 deg a linear aerodynamic model is meaningless)."""
 
 SWEEP_LIMIT_DEG = 60.0
+TWIST_MODES = ("incidence", "twisting")
 DIHEDRAL_LIMIT_DEG = 30.0
 
 
@@ -137,6 +141,12 @@ class WingletPlanform:
     cant_deg           : fold angle about the fold line, deg, in [-30, 150]
     twist_deg          : incidence about its own span axis, deg, nose-up, in [-45, 45]
     toe_deg            : toe-out, deg (incidence = twist_deg - toe_deg), in [-45, 45]
+    twist_mode         : 'incidence' (default): a streamwise fold line and the incidence applied
+                         to the whole winglet (an all-moving winglet; the sections step at the fold);
+                         'twisting': the fold line along the twisted wing tip chord and the
+                         incidence growing linearly from 0 at the fold to twist_deg - toe_deg at the
+                         tip (the seed's twisting winglet: the winglet root section is the wing tip
+                         section at every cant and twist, so the surfaces never cross)
     chordwise_boxes    : aero boxes along the chord (>= 1)
     spanwise_boxes     : aero boxes along the span (>= 1)
     thickness_to_chord : section depth / chord, in (0, 0.5]
@@ -151,9 +161,12 @@ class WingletPlanform:
     chordwise_boxes: int = 10
     spanwise_boxes: int = 20
     thickness_to_chord: float = 0.12
+    twist_mode: str = "incidence"
 
     def __post_init__(self):
         owner = "WingletPlanform"
+        if self.twist_mode not in TWIST_MODES:
+            raise ValueError(f"{owner}: twist_mode must be one of {TWIST_MODES}, got {self.twist_mode!r}")
         for key in ("span", "root_chord", "tip_chord"):
             _positive(owner, key, getattr(self, key))
         _in_range(owner, "le_sweep_deg", self.le_sweep_deg, -SWEEP_LIMIT_DEG, SWEEP_LIMIT_DEG)

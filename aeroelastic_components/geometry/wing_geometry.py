@@ -13,8 +13,10 @@ class WingGeometry(om.ExplicitComponent):
     Wraps the kernel :class:`FoldingWing` (see its module for the construction). Partials are
     analytic and sparse: a wing point depends only on the twist control points of its own
     spanwise station (piecewise-linear, <= 2 of them); winglet points and nodes depend on cant,
-    winglet points on winglet twist/toe; the beam nodes do not move with twist (they lie on
-    the elastic axis) and the hinge point/axis and section chords depend on no input.
+    winglet points on winglet twist/toe; the wing's beam nodes do not move with twist (they lie
+    on the elastic axis); with a twisting winglet (twist_mode 'twisting') the fold line follows
+    the wing tip chord, so the winglet points and nodes and the hinge axis also depend on the tip
+    station's twist control points; the hinge point and section chords depend on no input.
 
     After ``setup`` the kernel is available as ``self.folding_wing`` (its ``aero_layout`` and
     ``beam_layout`` give the array layouts the other disciplines need).
@@ -80,20 +82,27 @@ class WingGeometry(om.ExplicitComponent):
                 rows.append(3 * point + c)
                 cols.append(cols_j[jj, m])
         self._tw_point, self._tw_j = point, jj
-        self.declare_partials("x_aero0", "twist_cp", rows=np.concatenate(rows), cols=np.concatenate(cols))
         if wl is not None:
+            # winglet points / nodes / hinge axis <- cant, the tip station's twist control points
             sl = lay.point_slice("winglet")
             pts = np.arange(sl.start, sl.stop)
-            yz = np.concatenate([3 * pts + 1, 3 * pts + 2])
-            self._wl_yz = yz
-            self.declare_partials("x_aero0", "cant", rows=yz, cols=np.zeros_like(yz))
             xyz = np.concatenate([3 * pts, 3 * pts + 1, 3 * pts + 2])
-            self._wl_xyz = xyz
-            self.declare_partials("x_aero0", ["winglet_twist", "winglet_toe"], rows=xyz, cols=np.zeros_like(xyz))
             nodes = geo.beam_layout.segment("winglet").nodes
-            nyz = np.concatenate([3 * nodes + 1, 3 * nodes + 2])
-            self._node_yz = nyz
-            self.declare_partials("x_struct0", "cant", rows=nyz, cols=np.zeros_like(nyz))
+            nxyz = np.concatenate([3 * nodes, 3 * nodes + 1, 3 * nodes + 2])
+            self._tip_cols = cols_j[-1]
+            self.declare_partials("x_aero0", ["cant", "winglet_twist", "winglet_toe"], rows=xyz,
+                                  cols=np.zeros_like(xyz))
+            self.declare_partials("x_struct0", "cant", rows=nxyz, cols=np.zeros_like(nxyz))
+            if geo.fold_follows_twist:
+                n_tip = len(self._tip_cols)
+                self.declare_partials("x_struct0", "twist_cp", rows=np.repeat(nxyz, n_tip),
+                                      cols=np.tile(self._tip_cols, len(nxyz)))
+                self.declare_partials("hinge_axis", "twist_cp", rows=np.repeat(np.arange(3), n_tip),
+                                      cols=np.tile(self._tip_cols, 3))
+                # the wing rows of x_aero0 / twist_cp, then the winglet rows (tip control points)
+                rows.append(np.repeat(xyz, n_tip))
+                cols.append(np.tile(self._tip_cols, len(xyz)))
+        self.declare_partials("x_aero0", "twist_cp", rows=np.concatenate(rows), cols=np.concatenate(cols))
 
     def _args(self, inputs):
         if self.folding_wing.winglet is None:
@@ -105,12 +114,12 @@ class WingGeometry(om.ExplicitComponent):
         geo = self.folding_wing
         args = self._args(inputs)
         outputs["x_aero0"] = geo.x_aero0(**args)
-        outputs["x_struct0"] = geo.x_struct0(cant=args.get("cant"))
+        outputs["x_struct0"] = geo.x_struct0(cant=args.get("cant"), twist_cp=args["twist_cp"])
         outputs["beam_chord"] = geo.beam_chord()
         outputs["beam_thickness"] = geo.beam_thickness()
         if geo.winglet is not None:
             outputs["hinge_point"] = geo.hinge_point
-            outputs["hinge_axis"] = geo.hinge_axis
+            outputs["hinge_axis"] = geo.fold_axis(args["twist_cp"])
 
     def compute_partials(self, inputs, partials):
         geo = self.folding_wing
@@ -121,13 +130,24 @@ class WingGeometry(om.ExplicitComponent):
         for c in range(3):
             for m in range(self._cols_j.shape[1]):
                 vals.append(dtw[self._tw_point, c] * self._W[self._tw_j, self._cols_j[self._tw_j, m]])
-        partials["x_aero0", "twist_cp"] = np.concatenate(vals)
-        if geo.winglet is not None:
-            dc, di = d["cant"], d["iota"]
-            partials["x_aero0", "cant"] = np.concatenate([dc[:, 1], dc[:, 2]])
-            dio = np.concatenate([di[:, 0], di[:, 1], di[:, 2]])
-            partials["x_aero0", "winglet_twist"] = dio
-            partials["x_aero0", "winglet_toe"] = -dio
-            _, dn = geo.x_struct0(cant=args["cant"], derivatives=True)
-            nodes = geo.beam_layout.segment("winglet").nodes
-            partials["x_struct0", "cant"] = np.concatenate([dn[nodes, 1], dn[nodes, 2]])
+        if geo.winglet is None:
+            partials["x_aero0", "twist_cp"] = np.concatenate(vals)
+            return
+        w_tip = self._W[-1, self._tip_cols]        # d theta_f / d twist_cp[tip columns] ('twisting')
+
+        def xyz_by_tip_cp(dx):                     # (n, 3) per deg of theta_f -> declared order
+            return np.outer(np.concatenate([dx[:, 0], dx[:, 1], dx[:, 2]]), w_tip).ravel()
+
+        follows = geo.fold_follows_twist
+        partials["x_aero0", "twist_cp"] = np.concatenate(vals + ([xyz_by_tip_cp(d["fold_twist"])] if follows else []))
+        partials["x_aero0", "cant"] = np.concatenate([d["cant"][:, 0], d["cant"][:, 1], d["cant"][:, 2]])
+        dio = np.concatenate([d["iota"][:, 0], d["iota"][:, 1], d["iota"][:, 2]])
+        partials["x_aero0", "winglet_twist"] = dio
+        partials["x_aero0", "winglet_toe"] = -dio
+        _, dn = geo.x_struct0(cant=args["cant"], twist_cp=args["twist_cp"], derivatives=True)
+        nodes = geo.beam_layout.segment("winglet").nodes
+        partials["x_struct0", "cant"] = np.concatenate([dn["cant"][nodes, c] for c in range(3)])
+        if follows:
+            partials["x_struct0", "twist_cp"] = xyz_by_tip_cp(dn["fold_twist"][nodes])
+            partials["hinge_axis", "twist_cp"] = np.outer(geo.fold_axis(args["twist_cp"], derivatives=True)[1],
+                                                          w_tip).ravel()

@@ -1,5 +1,8 @@
-"""WingGeometry component: check_partials (complex step) at cant 0/45/90/120, plain wing, and the
-cant derivative against the rigid-rotation formula dp/dphi = a x (p - p_h)."""
+"""WingGeometry component: check_partials (complex step) at cant 0/45/90/120 for both winglet
+twist modes, plain wing, the cant derivative against the rigid-rotation formula dp/dphi = a x
+(p - p_h), and the twisting winglet's fold line along the twisted wing tip chord."""
+from dataclasses import replace
+
 import numpy as np
 import openmdao.api as om
 import pytest
@@ -22,9 +25,11 @@ def make(wing=WING, winglet=WINGLET, mesh=MESH):
     return p
 
 
+@pytest.mark.parametrize("mode", ["incidence", "twisting"])
 @pytest.mark.parametrize("cant", [0.0, 45.0, 90.0, 120.0])
-def test_check_partials_complex_step(cant):
-    p = make()
+def test_check_partials_complex_step(cant, mode):
+    # 'twisting': the winglet and the hinge axis also depend on the tip twist control point
+    p = make(winglet=replace(WINGLET, twist_mode=mode))
     p.set_val("cant", cant)
     p.set_val("twist_cp", [3.0, -2.0, 1.0, -4.0])
     p.set_val("winglet_twist", -2.5)
@@ -45,8 +50,9 @@ def test_check_partials_plain_wing(twist):
     assert_check_partials(data, atol=1e-12, rtol=1e-12)
 
 
-def test_cant_derivative_is_rigid_rotation_about_hinge_axis():
-    p = make()
+@pytest.mark.parametrize("mode", ["incidence", "twisting"])
+def test_cant_derivative_is_rigid_rotation_about_hinge_axis(mode):
+    p = make(winglet=replace(WINGLET, twist_mode=mode))
     p.set_val("cant", 33.0)
     p.run_model()
     J = p.compute_totals(of=["x_aero0", "x_struct0"], wrt=["cant"])
@@ -87,3 +93,14 @@ def test_out_of_range_design_input_raises():
     p.set_val("cant", 170.0)
     with pytest.raises(ValueError, match="cant_deg must be in"):
         p.run_model()
+
+
+def test_twisting_winglet_hinge_axis_is_the_twisted_tip_chord():
+    # the fold line runs along the wing tip chord (leading to trailing edge), twisted by -3 deg here
+    p = make(winglet=replace(WINGLET, twist_mode="twisting"))
+    p.run_model()
+    geo = p.model.geo.folding_wing
+    tip_chord = geo.aero_layout.grid(p.get_val("x_aero0"), "wing")[[0, -1], -1]
+    chord_dir = (tip_chord[1] - tip_chord[0]) / np.linalg.norm(tip_chord[1] - tip_chord[0])
+    assert_near_equal(p.get_val("hinge_axis"), chord_dir, 1e-14)
+    assert WING.twist_deg[-1] == -3.0 and abs(chord_dir[2]) > 0.05     # a twisted tip: not +x

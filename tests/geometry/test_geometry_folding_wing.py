@@ -94,7 +94,8 @@ def test_twist_rotates_sections_about_the_elastic_axis():
     geo = FoldingWing(w, winglet(chordwise_boxes=10), MESH)
     g = geo.aero_layout.grid(geo.x_aero0(), "wing")
     g0 = geo0.aero_layout.grid(geo0.x_aero0(), "wing")
-    assert_near_equal(geo.x_struct0(), geo0.x_struct0(), 1e-15)  # beam nodes on the EA do not move
+    wing_nodes = geo.beam_layout.segment("wing").nodes
+    assert_near_equal(geo.x_struct0()[wing_nodes], geo0.x_struct0()[wing_nodes], 1e-15)  # on the EA: fixed
     assert_near_equal(g[4], g0[4], 1e-14)  # the 0.4-chord row is the elastic axis
     # each section is rigidly rotated: chord length kept, incidence (nose-up) = piecewise-linear
     # interpolation of the control points at the station (np.interp, independent of the kernel)
@@ -217,7 +218,8 @@ def test_plot_helper_writes_a_figure(tmp_path):
 
 
 def test_winglet_root_edge_meets_twisted_wing_tip_when_incidences_match():
-    # wing tip twist = last control point -2 deg; winglet incidence twist - toe = -2 deg
+    # twist_mode 'incidence': wing tip twist = last control point -2 deg; winglet incidence
+    # twist - toe = -2 deg
     geo = FoldingWing(wing(twist_deg=(1.0, -2.0)), winglet(twist_deg=-1.0, toe_deg=1.0), MESH)
     x = geo.x_aero0(cant=0.0)
     gw, gl = geo.aero_layout.grid(x, "wing"), geo.aero_layout.grid(x, "winglet")
@@ -226,3 +228,61 @@ def test_winglet_root_edge_meets_twisted_wing_tip_when_incidences_match():
     x = geo.x_aero0(cant=0.0, winglet_twist=0.0, winglet_toe=0.0)
     gl = geo.aero_layout.grid(x, "winglet")
     assert_near_equal(gl[0, 0, 2] - gw[0, -1, 2], 0.4 * 1.53 * (0.0 - np.sin(np.radians(-2.0))), 1e-12)
+
+
+def _rotate(points, origin, axis, angle_deg):
+    """Rodrigues' rotation of (n, 3) points about the line (origin, unit axis) by angle (deg)."""
+    r, t = points - origin, np.radians(angle_deg)
+    return origin + r * np.cos(t) + np.cross(axis, r) * np.sin(t) + np.outer(r @ axis, axis) * (1 - np.cos(t))
+
+
+@pytest.mark.parametrize("cant", [-30.0, 0.0, 45.0, 90.0, 150.0])
+def test_twisting_winglet_fold_line_turns_with_the_wing_tip_twist(cant):
+    # twist_mode 'twisting': the whole winglet (points, nodes, hinge axis) is the untwisted-tip one
+    # rotated by the tip twist about the wing's span direction through the hinge point (nose-up =
+    # right-handed about the span direction); the wing nodes do not move
+    kw = dict(dihedral_deg=4.0)
+    wl = winglet(twist_deg=2.0, cant_deg=cant, twist_mode="twisting")
+    geo = FoldingWing(wing(twist_deg=(1.0, -3.0), **kw), wl, MESH)
+    geo0 = FoldingWing(wing(twist_deg=(1.0, 0.0), **kw), wl, MESH)
+    g = np.radians(4.0)
+    span_dir = np.array([0.0, np.cos(g), np.sin(g)])
+    sl = geo.aero_layout.point_slice("winglet")
+    nodes = geo.beam_layout.segment("winglet").nodes
+    p_h = geo.hinge_point
+    assert_near_equal(geo.x_aero0()[sl], _rotate(geo0.x_aero0()[sl], p_h, span_dir, -3.0), 1e-12)
+    assert_near_equal(geo.x_struct0()[nodes], _rotate(geo0.x_struct0()[nodes], p_h, span_dir, -3.0), 1e-12)
+    assert_near_equal(geo.hinge_axis, _rotate(np.array([[1.0, 0.0, 0.0]]), 0.0, span_dir, -3.0)[0], 1e-15)
+    wing_nodes = geo.beam_layout.segment("wing").nodes
+    assert_near_equal(geo.x_struct0()[wing_nodes], geo0.x_struct0()[wing_nodes], 1e-15)
+
+
+def test_twisting_winglet_incidence_grows_linearly_from_the_fold():
+    # 'twisting', untwisted wing: section incidence (nose-up, in the winglet frame at cant 0) =
+    # (twist - toe) H / span, np.linspace stations, rotation about the 0.4-chord point
+    geo = FoldingWing(wing(), winglet(chordwise_boxes=10, twist_deg=5.0, toe_deg=1.0, twist_mode="twisting"), MESH)
+    g = geo.aero_layout.grid(geo.x_aero0(cant=0.0), "winglet")
+    g0 = geo.aero_layout.grid(geo.x_aero0(cant=0.0, winglet_twist=0.0, winglet_toe=0.0), "winglet")
+    assert_near_equal(g[4], g0[4], 1e-13)
+    c = g[-1] - g[0]
+    inc = np.degrees(np.arctan2(-c[:, 2], c[:, 0]))
+    assert_near_equal(inc, 4.0 * np.linspace(0.0, 1.0, g.shape[1]), 1e-12)
+
+
+@pytest.mark.parametrize("cant", [-30.0, 0.0, 30.0, 60.0, 90.0, 120.0, 150.0])
+def test_twisting_winglet_never_crosses_the_wing(cant):
+    # 'twisting': the root section is the twisted wing tip section at every cant and twist, so the
+    # lattice check accepts every mesh ('incidence' with a tip twist rejects e.g. equal tip twist and
+    # incidence at cant 90-150, and every incidence step at cant 90)
+    from aeroelastic_components.aerodynamics import validate_aero_mesh
+    for tip in (-3.0, 0.0, 3.0):
+        geo = FoldingWing(wing(twist_deg=(1.0, tip)), winglet(twist_mode="twisting"), MESH)
+        for iota in (-5.0, 0.0, 5.0):
+            x = geo.x_aero0(cant=cant, winglet_twist=iota)
+            gw, gl = geo.aero_layout.grid(x, "wing"), geo.aero_layout.grid(x, "winglet")
+            assert_near_equal(gl[:, 0], gw[:, -1], 1e-13)
+            validate_aero_mesh(geo.aero_layout, x)
+    incidence = FoldingWing(wing(twist_deg=(1.0, 0.0)), winglet(), MESH)
+    if cant == 90.0:
+        with pytest.raises(ValueError, match="crosses"):
+            validate_aero_mesh(incidence.aero_layout, incidence.x_aero0(cant=cant, winglet_twist=2.0))

@@ -10,12 +10,14 @@ from aeroelastic_components.static_model import ModelDefinition, StaticAeroelast
 
 
 def coarse_definition(cant=0.0, coupling="linear", transfer="beam_spline", nc=4, ns=12, n_wing_el=24,
-                      n_winglet_el=6, n_twist_cp=3, atol=1e-8, rtol=1e-12, linear_solver="lbgs", **kw):
+                      n_winglet_el=6, n_twist_cp=3, atol=1e-8, rtol=1e-12, linear_solver="lbgs",
+                      twist_mode="incidence", **kw):
     """ATR 72 wing + winglet, wing-box sections: nc x ns wing boxes, nc x 4 winglet boxes,
     n_wing_el + n_winglet_el beam elements, n_twist_cp wing twist control points (0 deg);
-    atol, rtol, linear_solver: the coupled Newton solver's tolerances and linear solver."""
+    atol, rtol, linear_solver: the coupled Newton solver's tolerances and linear solver;
+    twist_mode: the winglet's (geometry.planform.WingletPlanform)."""
     wing = replace(atr72_wing("coarse", twist_deg=(0.0,) * n_twist_cp), chordwise_boxes=nc, spanwise_boxes=ns)
-    wl = replace(atr72_winglet("coarse", cant_deg=cant), chordwise_boxes=nc, spanwise_boxes=4)
+    wl = replace(atr72_winglet("coarse", cant_deg=cant), chordwise_boxes=nc, spanwise_boxes=4, twist_mode=twist_mode)
     mesh = BeamMesh(wing_elements=n_wing_el, winglet_elements=n_winglet_el)
     solver = CouplingOptions(coupling=coupling, transfer=transfer, linear_solver=linear_solver, atol=atol, rtol=rtol)
     return ModelDefinition(wing=wing, winglet=wl, beam_mesh=mesh, section="wingbox", solver=solver, **kw)
