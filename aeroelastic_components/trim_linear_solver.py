@@ -4,9 +4,9 @@ import openmdao.api as om
 
 
 class TrimBorderedSolver(om.LinearBlockGS):
-    """Exact linear solve of a point whose balance (``state_system``, one scalar state alpha) is
-    followed by a feed-forward chain: the coupled loop, then the functionals, one of which (lift)
-    the balance reads.
+    """Exact linear solve of a group whose balance (``state_system``, one scalar state alpha) is
+    followed by a feed-forward chain that it reads: the trim group of a lift-trimmed point, the
+    coupled loop and the lift (StaticAeroelasticPoint with trim=True).
 
     The point's Jacobian is bordered by the balance's row and alpha's column,
     J = [[j_aa, j_ay], [j_ya, J_yy]], with J_yy block lower triangular in subsystem order (one
@@ -21,8 +21,8 @@ class TrimBorderedSolver(om.LinearBlockGS):
       da = (r_a - j_a.d0) / (j_a.d1), j_a.d the balance's linear residual of a state;
     * rev, J^T x = b: x = x0 + xa x1 with x0 = sweep^T(b, xa = 0), x1 = sweep^T(0, xa = 1) and
       xa = (b_a - g(x0)) / g(x1), g(x) = j_aa xa + j_ya^T x_y the alpha row of J^T x.
-    Each solve costs one sweep (one loop solve) plus one unit sweep per linearisation (kept for
-    further right-hand sides: total derivatives). The unit sweeps run with the point's own inputs
+    Each solve costs one sweep (one loop solve) plus one unit sweep per linearisation and matvec
+    scope (kept for further right-hand sides: total derivatives). The unit sweeps run with the point's own inputs
     in fwd (external inputs drive only d0) and with the parent's scope in rev (their products with
     the external inputs are combined with x0's as x is).
     """
@@ -88,16 +88,25 @@ class TrimBorderedSolver(om.LinearBlockGS):
         self._balance._apply_linear("fwd", *self._sub_scope(system, self._balance))
         return system._doutputs.asarray(copy=True), self._balance._dresiduals.asarray(copy=True)
 
+    def _unit_sweep(self, sweep, rhs):
+        """The unit sweep (zero right-hand side, unit trim state) of this linearisation, computed once
+        per matvec scope (OpenMDAO hands each solve new but equal scope sets)."""
+        key = (self._mode, self._scope_out, self._scope_in)
+        if self._unit.get("key") != key:
+            self._unit = {"key": key, "value": sweep(np.zeros_like(rhs))}
+        return self._unit["value"]
+
     def _solve_fwd(self, system, rhs, a):
         d0, r0 = self._sweep_fwd(system, rhs, 0.0)
-        if "fwd" not in self._unit:
+
+        def unit(zero):
             outer_scope_in = self._scope_in
             self._scope_in = frozenset()           # the point's own inputs: external ones drive d0 only
             try:
-                self._unit["fwd"] = self._sweep_fwd(system, np.zeros_like(rhs), 1.0)
+                return self._sweep_fwd(system, zero, 1.0)
             finally:
                 self._scope_in = outer_scope_in
-        d1, r1 = self._unit["fwd"]
+        d1, r1 = self._unit_sweep(unit, rhs)
         da = self._alpha_step(rhs[a] - r0, r1, system)
         system._doutputs.set_val(d0 + da * d1)
 
@@ -129,12 +138,7 @@ class TrimBorderedSolver(om.LinearBlockGS):
 
     def _solve_rev(self, system, rhs, a):
         x0, in0, g0 = self._sweep_rev(system, rhs, 0.0)
-        # the unit adjoint's external products depend on the scope: kept for the scope it ran with
-        scope, unit = self._unit.get("rev", (None, None))
-        if unit is None or scope[0] is not self._scope_out or scope[1] is not self._scope_in:
-            unit = self._sweep_rev(system, np.zeros_like(rhs), 1.0)
-            self._unit["rev"] = ((self._scope_out, self._scope_in), unit)
-        x1, in1, g1 = unit
+        x1, in1, g1 = self._unit_sweep(lambda zero: self._sweep_rev(system, zero, 1.0), rhs)
         xa = self._alpha_step(rhs[a] - g0, g1, system)
         system._dresiduals.set_val(x0 + xa * x1)
         system._dinputs.set_val(in0 + xa * in1)

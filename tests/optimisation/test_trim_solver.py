@@ -114,3 +114,17 @@ def test_analysis_after_totals_equals_a_fresh_one():
     assert iterations <= 3
     for key in FUNCTIONALS:
         assert_near_equal(prob.get_val(key), fresh.get_val(key), 1e-8)
+
+
+@pytest.mark.parametrize("mode", ["fwd", "rev"])
+def test_unit_sweep_runs_once_per_totals(mode):
+    # one sweep per right-hand side plus one unit sweep per linearisation: OpenMDAO hands every
+    # solve of compute_totals new (equal) scope sets, which must not trigger a new unit sweep
+    prob = _problem(mode)
+    solver = prob.model._get_subsystem("model.p.trim").linear_solver
+    name = "_sweep_fwd" if mode == "fwd" else "_sweep_rev"
+    sweep, calls = getattr(solver, name), []
+    setattr(solver, name, lambda *args: calls.append(args[-1]) or sweep(*args))
+    prob.compute_totals(of=FUNCTIONALS, wrt=list(DESIGN))
+    n_rhs = sum(1 for alpha in calls if alpha == 0.0)
+    assert calls.count(1.0) == 1 and n_rhs >= (9 if mode == "fwd" else 4)
