@@ -150,12 +150,18 @@ class FoldingWing:
         return twist_interpolation_matrix(self._wing_stations() / w.semi_span, w.n_twist_cp)
 
     # ------------------------------------------------------------------ design defaults
-    def _defaults(self, twist_cp, cant, winglet_twist, winglet_toe):
-        w, wl = self.wing, self.winglet
+    def _twist_cp(self, twist_cp):
+        """twist_cp as an array (default: wing.twist_deg), shape-checked."""
+        w = self.wing
         twist_cp = np.asarray(w.twist_deg if twist_cp is None else twist_cp)
         if twist_cp.shape != (w.n_twist_cp,):
             raise ValueError(f"FoldingWing: twist_cp must have shape ({w.n_twist_cp},) "
                              f"(WingPlanform.twist_deg control points), got {twist_cp.shape}")
+        return twist_cp
+
+    def _defaults(self, twist_cp, cant, winglet_twist, winglet_toe):
+        w, wl = self.wing, self.winglet
+        twist_cp = self._twist_cp(twist_cp)
         check_twist(twist_cp, "FoldingWing", "twist_cp")
         if wl is None:
             if cant is not None or winglet_twist is not None or winglet_toe is not None:
@@ -246,8 +252,7 @@ class FoldingWing:
 
     def fold_twist(self, twist_cp=None):
         """theta_f, deg: the wing tip station's twist ('twisting', = the last control point) or 0."""
-        twist_cp = np.asarray(self.wing.twist_deg if twist_cp is None else twist_cp)
-        tip = self.twist_weights()[-1] @ twist_cp
+        tip = self.twist_weights()[-1] @ self._twist_cp(twist_cp)
         return tip if self.fold_follows_twist else 0.0 * tip
 
     def _fold_frame(self, theta_f):
@@ -269,8 +274,8 @@ class FoldingWing:
         x = (self._hinge_point()[None, :] + s_fold[:, None] * e1 + H[:, None] * h_dir + Zw[:, None] * zw_dir)
         d_cant = (H[:, None] * zw_dir - Zw[:, None] * h_dir) * DEG
         # d e1 / d theta = -n, d n / d theta = e1, e_s fixed
-        d_tip = (-s_fold[:, None] * n + (H * sp + Zw * cp)[:, None] * e1) * DEG
-        return x, {"cant": d_cant, "fold_twist": d_tip, "zw_dir": zw_dir}
+        d_fold = (-s_fold[:, None] * n + (H * sp + Zw * cp)[:, None] * e1) * DEG
+        return x, {"cant": d_cant, "fold_twist": d_fold, "zw_dir": zw_dir}
 
     # ------------------------------------------------------------------ beam line
     def x_struct0(self, cant=None, derivatives=False, twist_cp=None):
