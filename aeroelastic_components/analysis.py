@@ -4,6 +4,7 @@
 prints it; ``plot_static`` draws the deformation along the beam.
 """
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -20,13 +21,15 @@ def arc_length(x_struct0):
     return np.concatenate([[0.0], np.cumsum(d)])
 
 
-def flight_point(model, alpha_deg=None, mach=None, altitude=None, q=None, name=POINT):
-    """The FlightPoint of a checked model dict, with command-line overrides."""
+def flight_point(model, alpha_deg=None, mach=None, altitude=None, q=None, lift=None, name=POINT):
+    """The FlightPoint of a checked model dict, with command-line overrides (a lift, N, from either:
+    alpha trimmed to it, alpha_deg its start)."""
     fl = model["flight"]
     if altitude is None and q is None:
         altitude, q = fl["altitude"], fl["q"]
     return FlightPoint(name, alpha_deg=fl["alpha_deg"] if alpha_deg is None else alpha_deg,
-                       mach=fl["mach"] if mach is None else mach, altitude=altitude, q=q)
+                       mach=fl["mach"] if mach is None else mach, altitude=altitude, q=q,
+                       lift_target=fl.get("lift") if lift is None else lift)
 
 
 def collect(prob, name, rigid=False):
@@ -89,18 +92,20 @@ def static_aeroelastic_extras(d, point, q):
 
 
 def run_static(model, alpha_deg=None, mach=None, altitude=None, q=None, cant_deg=None, rigid=False,
-               definition=None, divergence=False):
+               definition=None, divergence=False, lift=None):
     """Build and solve one static aeroelastic analysis of a checked model dict (``model_file``).
 
     Returns the results dict; ``converged`` is False (with ``message``) when the coupled solve
     did not converge, so a caller can report it and exit with an error. ``divergence=True`` adds
-    the rigid/elastic lift slopes and the divergence dynamic pressure (``static_aeroelastic_extras``).
-    ``wall_time`` (s) covers building and solving the model in this process, imports excluded.
+    the rigid/elastic lift slopes and the divergence dynamic pressure (``static_aeroelastic_extras``,
+    at the solved alpha). ``lift`` (N, half model; or the model's flight.lift) trims alpha to it
+    (``trimmed``, ``trim_iterations``). ``wall_time`` (s) covers building and solving the model
+    in this process, imports excluded.
     """
     d = definition or ModelDefinition.from_model(model)
     if cant_deg is not None:
         d = d.with_cant(cant_deg)
-    point = flight_point(model, alpha_deg, mach, altitude, q)
+    point = flight_point(model, alpha_deg, mach, altitude, q, lift)
     t0 = time.perf_counter()
     prob = build_problem(d, [point], rigid=rigid, geometry_partials=False)
     converged, message = True, ""
@@ -110,11 +115,15 @@ def run_static(model, alpha_deg=None, mach=None, altitude=None, q=None, cant_deg
         converged, message = False, str(err)
     wall = time.perf_counter() - t0
     out = collect(prob, POINT, rigid) if converged else {}
+    trimmed = point.lift_target is not None
     out.update(converged=converged, message=message, iterations=newton_iterations(prob, POINT),
                wall_time=wall, rigid=rigid, altitude=point.altitude,
-               cant_deg=d.winglet.cant_deg if d.winglet is not None else None)
+               cant_deg=d.winglet.cant_deg if d.winglet is not None else None, trimmed=trimmed,
+               lift_target=point.lift_target,
+               trim_iterations=prob.model._get_subsystem(f"model.{POINT}.trim").nonlinear_solver._iter_count
+               if trimmed else None)
     if divergence and converged and not rigid:
-        out.update(static_aeroelastic_extras(d, point, out["q"]))
+        out.update(static_aeroelastic_extras(d, replace(point, alpha_deg=out["alpha_deg"]), out["q"]))
     return out
 
 
@@ -124,7 +133,8 @@ def format_summary(r):
         return f"NOT CONVERGED after {r['iterations']} iterations: {r['message']}"
     lines = [f"static aeroelastic analysis ({'rigid' if r['rigid'] else 'elastic'}): "
              f"{r['n_elements']} beam elements, {r['n_boxes']} boxes",
-             f"  alpha {r['alpha_deg']:.3f} deg, Mach {r['mach']:.3f}, q {r['q']:.2f} Pa"
+             f"  alpha {r['alpha_deg']:.3f} deg" + (f" (trimmed to lift {r['lift_target']:.1f} N)" if r["trimmed"] else "")
+             + f", Mach {r['mach']:.3f}, q {r['q']:.2f} Pa"
              + (f", cant {r['cant_deg']:.1f} deg" if r["cant_deg"] is not None else ""),
              f"  CL {r['CL']:.5f}   CDi {r['CDi']:.6f}   CM {r['CM']:.5f}   lift {r['lift']:.1f} N (half model)"]
     if r["hinge_moment"] is not None:
@@ -139,7 +149,11 @@ def format_summary(r):
     if "divergence" in r:
         lines.append(f"  CL_alpha rigid {r['CL_alpha_rigid']:.4f} /rad, elastic {r['CL_alpha_elastic']:.4f} /rad, "
                      f"ratio {r['CL_alpha_ratio']:.5f};  {r['divergence']}")
-    lines.append(f"  converged in {r['iterations']} Newton iteration(s), {r['wall_time']:.3f} s")
+    if r["trimmed"]:
+        lines.append(f"  trim converged in {r['trim_iterations']} Newton step(s) around the coupled loop, "
+                     f"{r['wall_time']:.3f} s")
+    else:
+        lines.append(f"  converged in {r['iterations']} Newton iteration(s), {r['wall_time']:.3f} s")
     return "\n".join(lines)
 
 

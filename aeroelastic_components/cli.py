@@ -14,7 +14,7 @@ def _static(args):
 
     model = load_model(args.model)
     result = run_static(model, alpha_deg=args.alpha, mach=args.mach, altitude=args.altitude, q=args.q,
-                        cant_deg=args.cant, rigid=args.rigid, divergence=args.divergence)
+                        cant_deg=args.cant, rigid=args.rigid, divergence=args.divergence, lift=args.lift)
     print(format_summary(result))
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=1))
@@ -50,6 +50,8 @@ def build_parser():
     group = st.add_mutually_exclusive_group()
     group.add_argument("--altitude", type=float, help="ISA altitude (m), overrides the flight section")
     group.add_argument("--q", type=float, help="dynamic pressure (Pa), overrides the flight section")
+    st.add_argument("--lift", type=float, help="trim alpha so that the lift (N, half model) is LIFT, as SOL 144's "
+                                                "TRIM (--alpha is then the start); overrides flight.lift")
     st.add_argument("--cant", type=float, help="winglet cant angle (deg), overrides winglet.cant_deg")
     st.add_argument("--rigid", action="store_true", help="aerodynamics only, no structural coupling")
     st.add_argument("--divergence", action="store_true",

@@ -11,7 +11,8 @@
                  [root, tip] of the wing in m, winglet_skin_thickness, winglet_spar_thickness),
                  [structure.wing] / [structure.winglet] tables of A, I1, I2, I12, J, shear_area_1,
                  shear_area_2 for "explicit"
-    [flight]     mach, altitude (m) or q (Pa), alpha_deg
+    [flight]     mach, altitude (m) or q (Pa), alpha_deg, lift (N, half model, optional: alpha is then
+                 trimmed to it, as SOL 144's TRIM, with alpha_deg its start)
     [options]    coupling ("linear" | "nonlinear"), transfer ("rigid_link" | "beam_spline"),
                  symmetric (true), s_ref (m^2), safety_factor
 
@@ -126,6 +127,7 @@ SCHEMA = {
         "altitude": (_number(0.0, 20000.0), None),
         "q": (_number(0.0, 1e7, lo_open=True), None),
         "alpha_deg": (_number(-20.0, 20.0), 3.0),
+        "lift": (_number(-1e8, 1e8), None),
     },
     "options": {
         "coupling": (_choice("linear", "nonlinear"), "linear"),

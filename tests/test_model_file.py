@@ -31,6 +31,8 @@ def test_locked_hinge_is_infinite():
                                       "cant_deg": 200.0}}, "winglet.cant_deg"),
     ({"wing": dict(WING), "winglet": {"span": 1.5, "root_chord": 1.53, "tip_chord": 0.72,
                                       "hinge_stiffness": -5.0}}, "winglet.hinge_stiffness"),
+    ({"wing": dict(WING), "winglet": {"span": 1.5, "root_chord": 1.53, "tip_chord": 0.72,
+                                      "twist_mode": "rigid"}}, "winglet.twist_mode"),
     ({"wing": dict(WING), "flight": {"mach": 1.2}}, "flight.mach"),
     ({"wing": dict(WING), "flight": {"altitude": 1000.0, "q": 5000.0}}, "flight.altitude"),
     ({"wing": dict(WING), "options": {"coupling": "weak"}}, "options.coupling"),
