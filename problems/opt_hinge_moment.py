@@ -8,17 +8,24 @@ seed's four flight cases (Table 4 / section 9: alpha 3 and 8 deg at sea level an
 
     minimise   sum over cants and cases of (hinge_moment / H_ref)^2,   H_ref = the starting design's
                largest |hinge moment| (so the objective starts at <= 12)
-    over       winglet_twist (deg) and the wing twist at the 3 inboard of 4 control points (deg)
+    over       winglet_twist (deg) and the wing twist at the 3 inboard of 4 control points (deg;
+               with --twist-mode twisting all 4)
     subject to failure <= 0 at every cant and case: KS of 1.5 von Mises / yield - 1, 2024-T3 yield
                345 MPa (the seed's annealed AL2024 has 75.8 MPa)
                lift >= the starting design's lift at every cant and case (the twist must not buy
                a small hinge moment by simply unloading the wing)
 
-Linear (SOL 144) coupling, beam spline, locked hinge (the actuator holds the fold). The wing tip
-twist stays 0 (the fold line is the streamwise tip chord, the winglet turns about it). The
-design-variable count (4) is below the response count (25), so setup(mode='auto') picks forward.
+Linear (SOL 144) coupling, beam spline, locked hinge (the actuator holds the fold). The winglet
+model (geometry.planform.WingletPlanform.twist_mode):
+  'incidence' (default): an all-moving winglet on a streamwise fold line; the wing tip twist stays
+      0 (a twisted tip chord would leave the fold line and the surfaces cross at some cants);
+  'twisting' (--twist-mode twisting): the seed's twisting winglet, its twist growing from 0 at the
+      fold line, which runs along the twisted wing tip chord: the surfaces never cross, so the cant
+      schedule reaches 90 deg (0, 30, 60, 90) and the tip twist is a design variable too.
+The design-variable count (4-5) is below the response count (25-33), so setup(mode='auto') picks
+forward.
 
-    python problems/opt_hinge_moment.py
+    python problems/opt_hinge_moment.py [--twist-mode incidence|twisting]
 """
 from dataclasses import replace
 
@@ -36,15 +43,17 @@ AL2024_T3 = Material(E=AL2024.E, G=AL2024.G, nu=AL2024.nu, rho=AL2024.rho, yield
 CASES = [FlightPoint("case1", 3.0, 0.4, q=11348.4), FlightPoint("case2", 3.0, 0.4, q=4604.32),
          FlightPoint("case3", 8.0, 0.4, q=11348.4), FlightPoint("case4", 8.0, 0.4, q=4604.32)]
 CANTS = (0.0, 30.0, 60.0)
+CANTS_TWISTING = (0.0, 30.0, 60.0, 90.0)
 N_TWIST_CP = 4
 # a wing box that carries case 3 in 2024-T3 (skin 22 -> 4 mm, spars 12 -> 3 mm root -> tip)
 SIZING = WingBoxSizing(skin_root=0.022, skin_tip=0.004, spar_root=0.012, spar_tip=0.003)
 
 
-def definition(wing_boxes=(4, 20), winglet_boxes=(4, 6), element_size=0.1):
+def definition(wing_boxes=(4, 20), winglet_boxes=(4, 6), element_size=0.1, twist_mode="incidence"):
     wing = replace(atr72_wing("coarse", twist_deg=(0.0,) * N_TWIST_CP),
                    chordwise_boxes=wing_boxes[0], spanwise_boxes=wing_boxes[1])
-    winglet = replace(atr72_winglet("coarse"), chordwise_boxes=winglet_boxes[0], spanwise_boxes=winglet_boxes[1])
+    winglet = replace(atr72_winglet("coarse"), chordwise_boxes=winglet_boxes[0], spanwise_boxes=winglet_boxes[1],
+                      twist_mode=twist_mode)
     return ModelDefinition(wing=wing, winglet=winglet, beam_mesh=BeamMesh(element_size=element_size),
                            section="wingbox", wingbox=SIZING, material=AL2024_T3, safety_factor=1.5,
                            solver=CouplingOptions(coupling="linear", transfer="beam_spline", linear_solver="lbgs"))
@@ -58,8 +67,10 @@ def hinge_names(cants=CANTS, cases=CASES):
     return [f"{model_name(c)}.{pt.name}.hinge_moment" for c in cants for pt in cases]
 
 
-def build(d, h_ref=None, lift_min=None, maxiter=60, tol=1e-9, cants=CANTS, cases=CASES):
-    """One model per cant (shared twist inputs), the objective sum (H / H_ref)^2, KS constraints."""
+def build(d, h_ref=None, lift_min=None, maxiter=60, tol=1e-12, cants=CANTS, cases=CASES):
+    """One model per cant (shared twist inputs), the objective sum (H / H_ref)^2, KS constraints.
+    (tol: SLSQP's; the twisting winglet's optimum lies in a flat valley, wing and winglet twist
+    trading against each other, where 1e-9 stopped at a KKT residual of 2e-2 on the reduced mesh.)"""
     prob = om.Problem(reports=False)
     for cant in cants:
         prob.model.add_subsystem(model_name(cant), StaticAeroelasticModel(definition=d.with_cant(cant), points=cases,
@@ -77,7 +88,8 @@ def build(d, h_ref=None, lift_min=None, maxiter=60, tol=1e-9, cants=CANTS, cases
                       h_ref={"val": 1.0 if h_ref is None else h_ref, "units": "N*m"}, objective={"val": 0.0})
     prob.model.add_subsystem("objective", obj)
     prob.model.connect("hinge_moments.hinge_moment", "objective.hinge_moment")
-    prob.model.add_design_var("twist_cp", indices=list(range(N_TWIST_CP - 1)), lower=-8.0, upper=8.0)
+    n_free = N_TWIST_CP if d.winglet.twist_mode == "twisting" else N_TWIST_CP - 1    # (see the module doc)
+    prob.model.add_design_var("twist_cp", indices=list(range(n_free)), lower=-8.0, upper=8.0)
     prob.model.add_design_var("winglet_twist", lower=-8.0, upper=8.0)
     prob.model.add_objective("objective.objective")
     for cant in cants:
@@ -115,8 +127,11 @@ def print_table(prob, title, cants=CANTS, cases=CASES):
     return H
 
 
-def main(wing_boxes=(4, 20), winglet_boxes=(4, 6), element_size=0.1, maxiter=60, cants=CANTS, cases=CASES):
-    d = definition(wing_boxes, winglet_boxes, element_size)
+def main(wing_boxes=(4, 20), winglet_boxes=(4, 6), element_size=0.1, maxiter=60, cants=None, cases=CASES,
+         twist_mode="incidence"):
+    d = definition(wing_boxes, winglet_boxes, element_size, twist_mode)
+    cants = cants or (CANTS_TWISTING if twist_mode == "twisting" else CANTS)
+    print(f"winglet twist_mode {twist_mode!r}, cants {cants} deg")
     probe = build(d, cants=cants, cases=cases)         # starting hinge moments -> H_ref, lifts
     probe.run_model()
     h_ref = float(np.abs(hinge_table(probe, cants, cases)).max())
@@ -137,4 +152,8 @@ def main(wing_boxes=(4, 20), winglet_boxes=(4, 6), element_size=0.1, maxiter=60,
 
 
 if __name__ == "__main__":
-    main()
+    import argparse
+    parser = argparse.ArgumentParser(description="minimum hinge moment over a cant schedule and the seed's cases")
+    parser.add_argument("--twist-mode", default="incidence", choices=("incidence", "twisting"),
+                        help="the winglet model (default incidence: all-moving; twisting: the seed's twisting winglet)")
+    main(twist_mode=parser.parse_args().twist_mode)

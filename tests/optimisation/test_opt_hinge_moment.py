@@ -1,5 +1,6 @@
-"""problems/opt_hinge_moment.py on a reduced mesh: SLSQP success, stress and lift constraints held at every
-cant and case, the sum of squared hinge moments reduced by > 50 %, KKT conditions from analytic totals."""
+"""problems/opt_hinge_moment.py on a reduced mesh, for both winglet models: SLSQP success, stress and lift
+constraints held at every cant and case, the sum of squared hinge moments reduced by > 50 %, KKT
+conditions from analytic totals. The twisting winglet's schedule reaches cant 90 deg."""
 import os
 import sys
 
@@ -12,18 +13,20 @@ import opt_hinge_moment as p2  # noqa: E402
 from kkt import kkt_check  # noqa: E402
 
 
-CANTS = (0.0, 60.0)
 CASES = [p2.CASES[0], p2.CASES[2]]
+CANTS = {"incidence": (0.0, 60.0), "twisting": (0.0, 90.0)}
 
 
-@pytest.fixture(scope="module")
-def optimum():
-    # reduced: cants 0 and 60 deg, cases 1 (alpha 3) and 3 (alpha 8) at sea level
-    return p2.main(wing_boxes=(3, 8), winglet_boxes=(3, 3), element_size=0.25, cants=CANTS, cases=CASES)
+@pytest.fixture(scope="module", params=["incidence", "twisting"])
+def optimum(request):
+    # reduced: cants 0 and 60 (incidence) or 90 (twisting) deg, cases 1 (alpha 3) and 3 (alpha 8) at sea level
+    mode = request.param
+    return mode, p2.main(wing_boxes=(3, 8), winglet_boxes=(3, 3), element_size=0.25, cants=CANTS[mode],
+                         cases=CASES, twist_mode=mode)
 
 
 def test_hinge_moment_optimum(optimum):
-    prob, J0, H0, result = optimum
+    mode, (prob, J0, H0, result) = optimum
     assert result.success
     assert prob.get_val("objective.objective")[0] < 0.5 * J0          # stated margin: > 50 % lower
     cons = prob.model.get_constraints()
@@ -33,7 +36,7 @@ def test_hinge_moment_optimum(optimum):
             assert v <= meta["upper"] + 1e-6, name
         if meta["lower"] is not None and meta["lower"] > -1e29:
             assert v >= meta["lower"] * (1 - 1e-6), name
-    H = p2.hinge_table(prob, CANTS, CASES)
+    H = p2.hinge_table(prob, CANTS[mode], CASES)
     # at the start every case pushes the winglet up (positive hinge moment: lift on the winglet);
     # the optimum turns the winglet nose-down, so the low-alpha cases change sign
     assert np.all(H0 > 0)
