@@ -130,7 +130,8 @@ def run_static(model, alpha_deg=None, mach=None, altitude=None, q=None, cant_deg
 def format_summary(r):
     """A readable summary of ``run_static``'s results."""
     if not r["converged"]:
-        return f"NOT CONVERGED after {r['iterations']} iterations: {r['message']}"
+        its = r["trim_iterations"] if r.get("trimmed") else r["iterations"]
+        return f"NOT CONVERGED after {its} {'trim ' if r.get('trimmed') else ''}iterations: {r['message']}"
     lines = [f"static aeroelastic analysis ({'rigid' if r['rigid'] else 'elastic'}): "
              f"{r['n_elements']} beam elements, {r['n_boxes']} boxes",
              f"  alpha {r['alpha_deg']:.3f} deg" + (f" (trimmed to lift {r['lift_target']:.1f} N)" if r["trimmed"] else "")

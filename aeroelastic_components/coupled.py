@@ -22,7 +22,8 @@ from aeroelastic_components.coupled_linear_solvers import (BestIterateGMRES, Loo
                                                             ZeroStartBlockGS)
 from aeroelastic_components.loop_newton import LoopNewton
 from aeroelastic_components.trim_linear_solver import TrimBorderedSolver
-from aeroelastic_components.flight_conditions import FlightConditions
+from aeroelastic_components.trim_newton import TrimNewton
+from aeroelastic_components.flight_conditions import ALPHA_RANGE_DEG, FlightConditions
 from aeroelastic_components.layout import AeroLayout, BeamLayout
 from aeroelastic_components.structures import (AL2024, BeamInternalLoads, BeamSolver, BeamStress, Material,
                                                StressKS)
@@ -211,17 +212,14 @@ class StaticAeroelasticPoint(om.Group):
             trim = self.add_subsystem("trim", om.Group(), promotes=["*"])
             trim.add_subsystem("balance", om.BalanceComp("alpha", units="deg", val=3.0, lhs_name="trim_lift",
                                                          rhs_name="lift_target", eq_units="N",
+                                                         lower=ALPHA_RANGE_DEG[0], upper=ALPHA_RANGE_DEG[1],
                                                          desc="angle of attack that trims lift to lift_target"),
                                promotes=["*"])
             trim.add_subsystem("coupled", AeroelasticCoupling(**cpl), promotes=["*"])
             trim.add_subsystem("lift", TotalLift(n_points=al.n_points, lift_name="trim_lift"),
                                promotes=["*"])
-            # converged on the balance residual, the relative lift error (BalanceComp normalize=True),
-            # alone: the loop's own Newton converges the rest (solve_subsystems). LoopNewton: its
-            # linearisations skip the partials w.r.t. the point's external inputs
-            trim.nonlinear_solver = LoopNewton(solve_subsystems=True, maxiter=20, atol=1e-9, rtol=1e-10,
-                                               iprint=so.iprint, err_on_non_converge=True, max_sub_solves=20,
-                                               norm_only=("balance.alpha",))
+            # the balance residual is the relative lift error (BalanceComp normalize=True)
+            trim.nonlinear_solver = TrimNewton(balance="balance", iprint=so.iprint)
             trim.linear_solver = TrimBorderedSolver(state_system="balance")
         else:
             self.add_subsystem("coupled", AeroelasticCoupling(**cpl), promotes=["*"])

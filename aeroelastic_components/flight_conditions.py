@@ -4,6 +4,10 @@ import openmdao.api as om
 
 from aeroelastic_components import atmosphere as atm
 
+ALPHA_RANGE_DEG = (-20.0, 20.0)
+"""Angles of attack (deg) of a flight point, given or trimmed: the range of the linear (vortex
+lattice, small-disturbance) aerodynamic model."""
+
 
 class FlightConditions(om.ExplicitComponent):
     """ISA static state and dynamic pressure at one flight point.

@@ -16,6 +16,7 @@ import openmdao.api as om
 
 from aeroelastic_components.atmosphere import dynamic_pressure, isa
 from aeroelastic_components.coupled import CouplingOptions, StaticAeroelasticPoint
+from aeroelastic_components.flight_conditions import ALPHA_RANGE_DEG
 from aeroelastic_components.geometry.folding_wing import FoldingWing
 from aeroelastic_components.geometry.planform import BeamMesh, WingletPlanform, WingPlanform
 from aeroelastic_components.geometry.wing_geometry import WingGeometry
@@ -32,7 +33,8 @@ class FlightPoint:
     """One flight condition: angle of attack (deg), Mach and either an ISA altitude (m) or q (Pa).
 
     With ``lift_target`` (N, half model) the point is trimmed: alpha_deg is only the start value
-    and alpha is solved so that the lift equals the target.
+    and alpha is solved, within ALPHA_RANGE_DEG, so that the lift equals the target (a target out
+    of that range's reach raises AnalysisError).
     """
     name: str
     alpha_deg: float
@@ -48,8 +50,9 @@ class FlightPoint:
             raise ValueError(f"FlightPoint {self.name!r}: q must be > 0 Pa, got {self.q!r}")
         if not 0.0 <= self.mach < 0.95:
             raise ValueError(f"FlightPoint {self.name!r}: mach must lie in [0, 0.95), got {self.mach!r}")
-        if not -20.0 <= self.alpha_deg <= 20.0:
-            raise ValueError(f"FlightPoint {self.name!r}: alpha_deg must lie in [-20, 20], got {self.alpha_deg!r}")
+        lo, hi = ALPHA_RANGE_DEG
+        if not lo <= self.alpha_deg <= hi:
+            raise ValueError(f"FlightPoint {self.name!r}: alpha_deg must lie in [{lo:g}, {hi:g}], got {self.alpha_deg!r}")
 
 
 @dataclass(frozen=True)

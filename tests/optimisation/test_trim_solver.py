@@ -128,3 +128,17 @@ def test_unit_sweep_runs_once_per_totals(mode):
     prob.compute_totals(of=FUNCTIONALS, wrt=list(DESIGN))
     n_rhs = sum(1 for alpha in calls if alpha == 0.0)
     assert calls.count(1.0) == 1 and n_rhs >= (9 if mode == "fwd" else 4)
+
+
+@pytest.mark.parametrize("target", [5e6, -5e6])
+def test_unreachable_lift_target_raises_at_once(target):
+    # the coarse model's lift at alpha = 20 deg is ~0.65 MN (-87 % of 5 MN): the target needs an
+    # alpha beyond the linear aerodynamic model's range; the clipped Newton stops on the bound with
+    # a named error (unclipped it cycled between ~0 and ~80 deg until maxiter)
+    prob = model_problem(coarse_definition(cant=45.0), [FlightPoint("p", 4.0, 0.4, q=11348.4, lift_target=target)],
+                         design_vars=DESIGN)
+    with pytest.raises(om.AnalysisError, match=r"lift_target is out of reach of alpha in \[-20, 20\] deg"):
+        prob.run_model()
+    newton = prob.model._get_subsystem("model.p.trim").nonlinear_solver
+    assert newton._iter_count <= 2
+    assert abs(prob.get_val("p.alpha")[0]) == 20.0
