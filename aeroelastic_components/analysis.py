@@ -134,7 +134,8 @@ def format_summary(r):
         return f"NOT CONVERGED after {its} {'trim ' if r.get('trimmed') else ''}iterations: {r['message']}"
     lines = [f"static aeroelastic analysis ({'rigid' if r['rigid'] else 'elastic'}): "
              f"{r['n_elements']} beam elements, {r['n_boxes']} boxes",
-             f"  alpha {r['alpha_deg']:.3f} deg" + (f" (trimmed to lift {r['lift_target']:.1f} N)" if r["trimmed"] else "")
+             f"  alpha {r['alpha_deg']:.3f} deg"
+             + (f" (trimmed to lift {r['lift_target']:.1f} N)" if r["trimmed"] else "")
              + f", Mach {r['mach']:.3f}, q {r['q']:.2f} Pa"
              + (f", cant {r['cant_deg']:.1f} deg" if r["cant_deg"] is not None else ""),
              f"  CL {r['CL']:.5f}   CDi {r['CDi']:.6f}   CM {r['CM']:.5f}   lift {r['lift']:.1f} N (half model)"]

@@ -52,7 +52,8 @@ class FlightPoint:
             raise ValueError(f"FlightPoint {self.name!r}: mach must lie in [0, 0.95), got {self.mach!r}")
         lo, hi = ALPHA_RANGE_DEG
         if not lo <= self.alpha_deg <= hi:
-            raise ValueError(f"FlightPoint {self.name!r}: alpha_deg must lie in [{lo:g}, {hi:g}], got {self.alpha_deg!r}")
+            raise ValueError(f"FlightPoint {self.name!r}: alpha_deg must lie in [{lo:g}, {hi:g}], "
+                             f"got {self.alpha_deg!r}")
 
 
 @dataclass(frozen=True)

@@ -72,7 +72,8 @@ def _check(coupling, transfer, cant, functionals, design, twist_mode="incidence"
              "t_spar": float(np.mean(prob.get_val("t_spar")))}
     study, steps = central_difference_study(prob, functionals, design, x_ref,
                                             steps=(1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5))
-    print(f"\n{coupling} / {transfer} / cant {cant} / {twist_mode}: error of J_fwd per relative step, and of fwd & rev vs the plateau")
+    print(f"\n{coupling} / {transfer} / cant {cant} / {twist_mode}: error of J_fwd per relative step, "
+          f"and of fwd & rev vs the plateau")
     worst = compare_totals(J["fwd"], J["rev"], study, steps, rtol=1e-5, atol_rel=1e-5)
     print(f"worst relative block error {worst:.2e}")
     return J
