@@ -41,7 +41,7 @@ def _marks(case):
     return [] if case in DEFAULT else [pytest.mark.slow]
 
 
-def _problem(coupling, transfer, cant, mode, design=DESIGN, reference=False, twist_mode="incidence"):
+def _problem(coupling, transfer, cant, mode, design=DESIGN, reference=False, **model_kw):
     """The model at the test point. Analytic totals: the default coupled solvers (Newton, block
     Gauss-Seidel adjoint). The difference reference (``reference=True``): a direct linear solver and
     a tight Newton tolerance, so that each perturbed analysis is converged far below the change a
@@ -52,7 +52,7 @@ def _problem(coupling, transfer, cant, mode, design=DESIGN, reference=False, twi
     steps a perturbed run takes: in the nonlinear coupling at cant 90 the differences of the hinge
     moment w.r.t. the tip skin moved by 4e-5 from run to run at atol 1e-10."""
     kw = dict(linear_solver="direct", atol=1e-14, rtol=1e-16) if reference else {}
-    definition = coarse_definition(cant=cant, coupling=coupling, transfer=transfer, twist_mode=twist_mode, **kw)
+    definition = coarse_definition(cant=cant, coupling=coupling, transfer=transfer, **model_kw, **kw)
     prob = model_problem(definition, [POINT], mode=mode, design_vars=design)
     if reference:
         prob.model._get_subsystem("model.p.coupled").nonlinear_solver.options.set(maxiter=6,
@@ -63,16 +63,17 @@ def _problem(coupling, transfer, cant, mode, design=DESIGN, reference=False, twi
     return prob
 
 
-def _check(coupling, transfer, cant, functionals, design, twist_mode="incidence"):
-    J = {mode: analytic_totals(_problem(coupling, transfer, cant, mode, design, twist_mode=twist_mode),
-                               functionals, design) for mode in ("fwd", "rev")}
-    prob = _problem(coupling, transfer, cant, "rev", design, reference=True, twist_mode=twist_mode)
+def _check(coupling, transfer, cant, functionals, design, **model_kw):
+    """model_kw: further coarse_definition keywords (twist_mode, hinge_stiffness)."""
+    J = {mode: analytic_totals(_problem(coupling, transfer, cant, mode, design, **model_kw), functionals, design)
+         for mode in ("fwd", "rev")}
+    prob = _problem(coupling, transfer, cant, "rev", design, reference=True, **model_kw)
     x_ref = {"twist_cp": 1.0, "cant": 1.0, "winglet_twist": 1.0, "p.alpha": 1.0, "p.q": POINT.q,
              "p.mach": POINT.mach, "t_skin": float(np.mean(prob.get_val("t_skin"))),
              "t_spar": float(np.mean(prob.get_val("t_spar")))}
     study, steps = central_difference_study(prob, functionals, design, x_ref,
                                             steps=(1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5))
-    print(f"\n{coupling} / {transfer} / cant {cant} / {twist_mode}: error of J_fwd per relative step, "
+    print(f"\n{coupling} / {transfer} / cant {cant} {model_kw or ''}: error of J_fwd per relative step, "
           f"and of fwd & rev vs the plateau")
     worst = compare_totals(J["fwd"], J["rev"], study, steps, rtol=1e-5, atol_rel=1e-5)
     print(f"worst relative block error {worst:.2e}")
@@ -100,9 +101,10 @@ def test_totals_nonlinear_coupling_subset():
 def test_twisting_winglet_totals_at_cant_90(coupling):
     # twist_mode 'twisting' (the seed's twisting winglet; its fold line turns with the wing tip
     # twist): the tip twist control point also moves the winglet, its beam nodes and the hinge axis
-    # that the beam's hinge joint, the hinge moments and the internal loads read. At cant 90 the
-    # 'incidence' model's stepped root chord would cross the wing
+    # that the beam's hinge joint (a spring of 2e5 N m/rad here, so that the joint reads the axis),
+    # the hinge moments and the internal loads read. At cant 90 the 'incidence' model's stepped root
+    # chord would cross the wing
     design = {"twist_cp": None, "winglet_twist": None, "cant": None}
     functionals = ["p.CL", "p.hinge_moment", "p.failure", "p.tip_displacement"]
-    J = _check(coupling, "beam_spline", 90.0, functionals, design, twist_mode="twisting")
+    J = _check(coupling, "beam_spline", 90.0, functionals, design, twist_mode="twisting", hinge_stiffness=2e5)
     assert np.max(np.abs(J["rev"]["p.hinge_moment", "twist_cp"][:, -1])) > 1.0
