@@ -25,9 +25,10 @@ model (geometry.planform.WingletPlanform.twist_mode):
 The design-variable count (4-5) is below the response count (25-33), so setup(mode='auto') picks
 forward.
 
-    python problems/opt_hinge_moment.py [--twist-mode incidence|twisting]
+    python problems/opt_hinge_moment.py [--twist-mode incidence|twisting] [--plot DIR]
 """
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
@@ -127,8 +128,34 @@ def print_table(prob, title, cants=CANTS, cases=CASES):
     return H
 
 
+def plot_hinge_moments(H0, H, cants, cases, path, title=""):
+    """PNG of the hinge moment vs cant, start (dashed) and optimum (solid), one colour per case."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for k, pt in enumerate(cases):
+        color = f"C{k}"
+        label = f"{pt.name}: alpha {pt.alpha_deg:g} deg, q {pt.q:.0f} Pa"
+        ax.plot(cants, H0[:, k], "--o", color=color, alpha=0.6)
+        ax.plot(cants, H[:, k], "-o", color=color, label=label)
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_xlabel("cant (deg)")
+    ax.set_ylabel("aerodynamic hinge moment (N m), + folds up")
+    ax.set_title(f"{title}: start dashed, optimum solid")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def main(wing_boxes=(4, 20), winglet_boxes=(4, 6), element_size=0.1, maxiter=60, cants=None, cases=CASES,
-         twist_mode="incidence"):
+         twist_mode="incidence", plot=None):
+    """Runs the optimisation and prints the tables; ``plot`` (a folder) also writes the hinge
+    moment vs cant before and after as PNG."""
     d = definition(wing_boxes, winglet_boxes, element_size, twist_mode)
     cants = cants or (CANTS_TWISTING if twist_mode == "twisting" else CANTS)
     print(f"winglet twist_mode {twist_mode!r}, cants {cants} deg")
@@ -148,6 +175,11 @@ def main(wing_boxes=(4, 20), winglet_boxes=(4, 6), element_size=0.1, maxiter=60,
     print(f"winglet twist {prob.get_val('winglet_twist')[0]:.3f} deg, wing twist_cp {np.round(prob.get_val('twist_cp'), 3)} deg")
     print(f"objective sum (H / {h_ref:.0f} N m)^2: {J0:.4f} -> {prob.get_val('objective.objective')[0]:.4f}; "
           f"max |H| {np.abs(H0).max():.0f} -> {np.abs(H).max():.0f} N m")
+    if plot is not None:
+        Path(plot).mkdir(parents=True, exist_ok=True)
+        path = plot_hinge_moments(H0, H, cants, cases, Path(plot) / f"hinge_moment_vs_cant_{twist_mode}.png",
+                                  f"{twist_mode} winglet")
+        print(f"wrote {path}")
     return prob, J0, H0, result
 
 
@@ -156,4 +188,6 @@ if __name__ == "__main__":
     parser = argparse.ArgumentParser(description="minimum hinge moment over a cant schedule and the seed's cases")
     parser.add_argument("--twist-mode", default="incidence", choices=("incidence", "twisting"),
                         help="the winglet model (default incidence: all-moving; twisting: the seed's twisting winglet)")
-    main(twist_mode=parser.parse_args().twist_mode)
+    parser.add_argument("--plot", metavar="DIR", help="write the hinge moment vs cant (start, optimum) as PNG into DIR")
+    args = parser.parse_args()
+    main(twist_mode=args.twist_mode, plot=args.plot)

@@ -18,15 +18,22 @@ CANTS = {"incidence": (0.0, 60.0), "twisting": (0.0, 90.0)}
 
 
 @pytest.fixture(scope="module", params=["incidence", "twisting"])
-def optimum(request):
+def optimum(request, tmp_path_factory):
     # reduced: cants 0 and 60 (incidence) or 90 (twisting) deg, cases 1 (alpha 3) and 3 (alpha 8) at sea level
     mode = request.param
-    return mode, p2.main(wing_boxes=(3, 8), winglet_boxes=(3, 3), element_size=0.25, cants=CANTS[mode],
-                         cases=CASES, twist_mode=mode)
+    plot = tmp_path_factory.mktemp(f"hinge_{mode}")
+    return mode, plot, p2.main(wing_boxes=(3, 8), winglet_boxes=(3, 3), element_size=0.25, cants=CANTS[mode],
+                               cases=CASES, twist_mode=mode, plot=plot)
+
+
+def test_hinge_moment_plot_written(optimum):
+    mode, plot, _ = optimum
+    png = plot / f"hinge_moment_vs_cant_{mode}.png"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
 
 
 def test_hinge_moment_optimum(optimum):
-    mode, (prob, J0, H0, result) = optimum
+    mode, _, (prob, J0, H0, result) = optimum
     assert result.success
     assert prob.get_val("objective.objective")[0] < 0.5 * J0          # stated margin: > 50 % lower
     cons = prob.model.get_constraints()
