@@ -1,7 +1,7 @@
-"""Lift-trimmed points: TrimBorderedSolver (alpha eliminated from the point's linear system).
+"""Lift-trimmed points: TrimBorderedSolver (alpha eliminated from the trim group's linear system).
 
-Independent numbers: the same linear systems solved by a sparse LU of the assembled point Jacobian
-(RefinedDirectSolver, the solver the trim used before), and central differences of trimmed analyses
+Independent numbers: the same linear systems solved by a sparse LU of the trim group's assembled
+Jacobian (RefinedDirectSolver, the solver the trim used before), and central differences of trimmed analyses
 (the step-study plateau of ``totals_study.py``). Model: the coarse ATR 72 wing-box model of the
 totals tests, trimmed to 150 kN on the half wing at the seed's sea-level q.
 """
@@ -23,19 +23,19 @@ DESIGN = {"twist_cp": None, "cant": None, "winglet_twist": None, "t_skin": [0, 1
 
 
 def _problem(mode, direct=False, reference=False, cant=45.0, coupling="linear", design=DESIGN):
-    """The trimmed model, run. ``direct``: the point's linear solver replaced by the assembled LU.
+    """The trimmed model, run. ``direct``: the trim group's linear solver replaced by the assembled LU.
     ``reference``: the difference reference, both Newtons run to the round-off floor (as in
     test_totals_coupled: a perturbed run must not stop at a tolerance a 1e-5 step can hide in)."""
     kw = dict(linear_solver="direct", atol=1e-14, rtol=1e-16) if reference else {}
     prob = model_problem(coarse_definition(cant=cant, coupling=coupling, **kw), [POINT], mode=mode,
                          design_vars=design)
-    point = prob.model._get_subsystem("model.p.trim")
+    trim = prob.model._get_subsystem("model.p.trim")
     if direct:
-        point.linear_solver = RefinedDirectSolver(assemble_jac=True)
+        trim.linear_solver = RefinedDirectSolver(assemble_jac=True)
     if reference:
         prob.model._get_subsystem("model.p.trim.coupled").nonlinear_solver.options.set(maxiter=6,
                                                                                     err_on_non_converge=False)
-        point.nonlinear_solver.options.set(atol=1e-16, rtol=1e-16, maxiter=6, err_on_non_converge=False)
+        trim.nonlinear_solver.options.set(atol=1e-16, rtol=1e-16, maxiter=6, err_on_non_converge=False)
     prob.set_val("twist_cp", [1.0, 0.5, -1.0])
     prob.run_model()
     assert_near_equal(prob.get_val("p.lift", units="N"), POINT.lift_target, 1e-8)
@@ -73,7 +73,7 @@ def test_trimmed_totals_match_central_differences():
 
 
 def test_trim_newton_converges_quadratically():
-    # the bordered step is the exact Newton step of the point: from alpha 4 deg to 150 kN the relative
+    # the bordered step is the exact Newton step of the trim group: from alpha 4 deg to 150 kN the relative
     # lift errors fall as e_{k+1} ~ C e_k^2 (C bounded) until round-off
     prob = model_problem(coarse_definition(cant=45.0), [POINT], design_vars=DESIGN)
     newton = prob.model._get_subsystem("model.p.trim").nonlinear_solver
