@@ -87,6 +87,15 @@ def _count_crossings(seg_a, seg_b, tri0, tri1, tri2, tol):
     return hits
 
 
+def _in_box(lo, hi, grid):
+    """Which items, bounding boxes [lo, hi] (n, 3), overlap the bounding box of grid's points
+    (grown by 1e-9 of its size)."""
+    pts = grid.reshape(-1, 3)
+    g_lo, g_hi = pts.min(axis=0), pts.max(axis=0)
+    pad = 1e-9 * max(float(np.max(g_hi - g_lo)), 1.0)
+    return np.all((hi >= g_lo - pad) & (lo <= g_hi + pad), axis=1)
+
+
 def _surface_edges_and_triangles(grid):
     """Grid lines (segments) and the two triangles of every box of one corner grid (nc+1, ns+1, 3)."""
     segs_a = np.concatenate([grid[:-1].reshape(-1, 3), grid[:, :-1].reshape(-1, 3)])
@@ -142,7 +151,13 @@ def validate_aero_mesh(layout, x, name="x_aero0", check_crossing=True):
                 if s1 == s2:
                     continue
                 _, _, t0, t1, t2 = _surface_edges_and_triangles(grids[s2])
-                hits = _count_crossings(sa, sb, t0, t1, t2, 1e-9)
+                # a crossing point lies in both surfaces' bounding boxes: only the segments and
+                # triangles that reach into the other surface's box are tested (the fold region)
+                seg = _in_box(np.minimum(sa, sb), np.maximum(sa, sb), grids[s2])
+                tri = _in_box(np.minimum(np.minimum(t0, t1), t2), np.maximum(np.maximum(t0, t1), t2), grids[s1])
+                if not seg.any() or not tri.any():
+                    continue
+                hits = _count_crossings(sa[seg], sb[seg], t0[tri], t1[tri], t2[tri], 1e-9)
                 if hits.sum():
                     raise ValueError(f"{name}: surface {layout.surfaces[s1].name!r} crosses surface "
                                      f"{layout.surfaces[s2].name!r}; surfaces may touch only along an edge")
