@@ -142,3 +142,21 @@ def test_unreachable_lift_target_raises_at_once(target):
     newton = prob.model._get_subsystem("model.p.trim").nonlinear_solver
     assert newton._iter_count <= 2
     assert abs(prob.get_val("p.alpha")[0]) == 20.0
+
+
+def test_trim_totals_with_every_loop_linear_solver():
+    # the bordered sweep runs the loop with its own linear solver, whichever it is: the trimmed
+    # totals with the loop's 'direct' and 'krylov' solvers equal the default 'lbgs' ones (< 1e-9
+    # of each block's largest entry; measured 1.4e-10)
+    def totals(linear_solver, mode):
+        prob = model_problem(coarse_definition(cant=45.0, linear_solver=linear_solver), [POINT], mode=mode,
+                             design_vars=DESIGN)
+        prob.set_val("twist_cp", [1.0, 0.5, -1.0])
+        prob.run_model()
+        return analytic_totals(prob, FUNCTIONALS, DESIGN)
+    ref = totals("lbgs", "rev")
+    for linear_solver in ("direct", "krylov"):
+        for mode in ("fwd", "rev"):
+            J = totals(linear_solver, mode)
+            worst = max(np.abs(J[k] - ref[k]).max() / max(np.abs(ref[k]).max(), 1e-30) for k in ref)
+            assert worst < 1e-9, (linear_solver, mode, worst)
