@@ -13,11 +13,12 @@
                structural_mass <= 1.05 x the starting mass
 
 "Fixed lift" is formulated as an equality constraint with alpha a design variable (the optimiser
-trims); the model's own trim option (FlightPoint.lift_target) would do it inside the analysis.
+trims); with --trim the model's own trim (FlightPoint.lift_target) does it inside the analysis,
+without those two variables and constraints, and reaches the same optimum.
 The wing tip twist (control point 4) stays 0: the fold line is the streamwise tip chord, and the
 winglet is rotated about it, so a twisted tip chord would make the two surfaces cross at the fold.
 
-    python problems/opt_induced_drag.py
+    python problems/opt_induced_drag.py [--trim]
 """
 from dataclasses import replace
 
@@ -50,38 +51,53 @@ def definition(wing_boxes=(6, 30), winglet_boxes=(6, 10), element_size=0.05, can
                            solver=CouplingOptions(coupling="linear", transfer="beam_spline", linear_solver="lbgs"))
 
 
-def build(d, maxiter=100, tol=1e-8, mass_factor=1.05):
+def model_problem(d, points):
+    """Thickness splines and the whole model (promoted), not yet set up."""
     prob = om.Problem(reports=False)
     stations = d.folding_wing().element_stations()
     for name, cp0 in (("t_skin", SKIN_CP0), ("t_spar", SPAR_CP0)):
         spline = om.SplineComp(method="slinear", x_interp_val=stations, x_cp_val=np.linspace(0.0, 1.0, len(cp0)))
         spline.add_spline(y_cp_name=name + "_cp", y_interp_name=name, y_cp_val=np.array(cp0), y_units="m")
         prob.model.add_subsystem(name + "_spline", spline)
-    prob.model.add_subsystem("model", StaticAeroelasticModel(definition=d, points=[CRUISE, MANEUVER],
-                                                             geometry_partials=True), promotes=["*"])
+    prob.model.add_subsystem("model", StaticAeroelasticModel(definition=d, points=points, geometry_partials=True),
+                             promotes=["*"])
     prob.model.connect("t_skin_spline.t_skin", "t_skin")
     prob.model.connect("t_spar_spline.t_spar", "t_spar")
+    return prob
+
+
+def build(d, maxiter=100, tol=1e-8, mass_factor=1.05, trim=False):
+    """The optimisation problem. trim=False: alpha of each point a design variable and its lift an
+    equality constraint (the optimiser trims); trim=True: the points trimmed inside the model
+    (FlightPoint.lift_target = the starting lifts), no alpha variables nor lift constraints."""
+    prob = model_problem(d, [CRUISE, MANEUVER])
     prob.setup()                                   # a first setup to get the starting lifts and mass
     set_flight_points(prob, [CRUISE, MANEUVER])
     prob.run_model()
     start = {k: prob.get_val(k)[0] for k in ("cruise.lift", "maneuver.lift", "structural_mass")}
+    points = [CRUISE, MANEUVER]
+    if trim:
+        points = [replace(pt, lift_target=start[f"{pt.name}.lift"]) for pt in points]
+        prob = model_problem(d, points)
 
     m = prob.model
     m.add_design_var("twist_cp", indices=list(range(N_TWIST_CP - 1)), lower=-8.0, upper=8.0)
     m.add_design_var("cant", lower=0.0, upper=90.0, ref=10.0)
     m.add_design_var("winglet_twist", lower=-6.0, upper=6.0)
-    m.add_design_var("cruise.alpha", lower=-5.0, upper=15.0)
-    m.add_design_var("maneuver.alpha", lower=-5.0, upper=15.0)
+    if not trim:
+        m.add_design_var("cruise.alpha", lower=-5.0, upper=15.0)
+        m.add_design_var("maneuver.alpha", lower=-5.0, upper=15.0)
     m.add_design_var("t_skin_spline.t_skin_cp", lower=1e-3, upper=30e-3, ref=1e-2)
     m.add_design_var("t_spar_spline.t_spar_cp", lower=1e-3, upper=30e-3, ref=1e-2)
     m.add_objective("cruise.CDi", ref=1e-3)
-    m.add_constraint("cruise.lift", equals=start["cruise.lift"], ref=start["cruise.lift"])
-    m.add_constraint("maneuver.lift", equals=start["maneuver.lift"], ref=start["maneuver.lift"])
+    if not trim:
+        m.add_constraint("cruise.lift", equals=start["cruise.lift"], ref=start["cruise.lift"])
+        m.add_constraint("maneuver.lift", equals=start["maneuver.lift"], ref=start["maneuver.lift"])
     m.add_constraint("maneuver.failure", upper=0.0)
     m.add_constraint("structural_mass", upper=mass_factor * start["structural_mass"], ref=start["structural_mass"])
     prob.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=maxiter, tol=tol, disp=True)
     prob.setup(mode="auto")
-    set_flight_points(prob, [CRUISE, MANEUVER])
+    set_flight_points(prob, points)
     return prob, start
 
 
@@ -96,9 +112,11 @@ def report(prob, title):
           f"t_spar_cp {np.round(1e3 * prob.get_val('t_spar_spline.t_spar_cp'), 2)} mm")
 
 
-def main(wing_boxes=(6, 30), winglet_boxes=(6, 10), element_size=0.05, maxiter=100):
+def main(wing_boxes=(6, 30), winglet_boxes=(6, 10), element_size=0.05, maxiter=100, trim=False):
     d = definition(wing_boxes, winglet_boxes, element_size)
-    prob, start = build(d, maxiter=maxiter)
+    prob, start = build(d, maxiter=maxiter, trim=trim)
+    print("fixed lift: " + ("the points trimmed in the model (lift_target)" if trim else
+                            "alpha design variables and lift equality constraints"))
     prob.run_model()
     cdi0 = prob.get_val("cruise.CDi")[0]
     report(prob, "start")
@@ -112,4 +130,9 @@ def main(wing_boxes=(6, 30), winglet_boxes=(6, 10), element_size=0.05, maxiter=1
 
 
 if __name__ == "__main__":
-    main()
+    import argparse
+    parser = argparse.ArgumentParser(description="minimum induced drag at fixed lift")
+    parser.add_argument("--trim", action="store_true",
+                        help="hold the lifts by the model's trim (lift_target) instead of alpha variables and "
+                             "lift equality constraints")
+    main(trim=parser.parse_args().trim)
