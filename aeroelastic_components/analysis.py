@@ -78,6 +78,12 @@ def newton_iterations(prob, name):
     return int(getattr(sub.nonlinear_solver, "_iter_count", 0))
 
 
+def trim_iterations(prob, name):
+    """Trim Newton iterations of a lift-trimmed point ``name`` in the last run (None if untrimmed)."""
+    trim = prob.model._get_subsystem(f"model.{name}.trim")
+    return None if trim is None else int(trim.nonlinear_solver._iter_count)
+
+
 def static_aeroelastic_extras(d, point, q):
     """Nastran's SOL 144 extras: rigid and elastic CL_alpha (per rad) and their ratio at q, and the
     divergence dynamic pressure (linear formulation, ``static_aeroelastic``)."""
@@ -119,9 +125,7 @@ def run_static(model, alpha_deg=None, mach=None, altitude=None, q=None, cant_deg
     out.update(converged=converged, message=message, iterations=newton_iterations(prob, POINT),
                wall_time=wall, rigid=rigid, altitude=point.altitude,
                cant_deg=d.winglet.cant_deg if d.winglet is not None else None, trimmed=trimmed,
-               lift_target=point.lift_target,
-               trim_iterations=prob.model._get_subsystem(f"model.{POINT}.trim").nonlinear_solver._iter_count
-               if trimmed else None)
+               lift_target=point.lift_target, trim_iterations=trim_iterations(prob, POINT))
     if divergence and converged and not rigid:
         out.update(static_aeroelastic_extras(d, replace(point, alpha_deg=out["alpha_deg"]), out["q"]))
     return out
