@@ -7,13 +7,15 @@ variables and responses are bench_totals.py's, with the point's lift_target in p
 
 Per model: medians of N_RUNS optimiser iterations (every design variable moves, then the trimmed
 analysis and the reverse totals are timed), the trim Newton's iterations, and the same with the
-baseline point solver next to it in the same process: the sparse LU of the assembled point
+baseline trim solver next to it in the same process: the sparse LU of the trim group's assembled
 Jacobian (RefinedDirectSolver, the trim's solver before TrimBorderedSolver). The baseline costs
-~3 s per factorisation on the 1800-box meshes and runs only with ``--baseline``.
+~3 s per factorisation on the 1800-box meshes and runs only with ``--baseline``. Peak memory:
+ru_maxrss of the process so far (the high-water mark up to that row).
 
     python benchmarks/bench_trim.py [--quick] [--baseline]
     (--quick: the two 0.025 m models only)
 """
+import resource
 import sys
 import time
 
@@ -92,15 +94,16 @@ def main(quick=False, baseline=False):
     sizes = ELEMENT_SIZES_M[:1] if quick else ELEMENT_SIZES_M
     solvers = ("bordered", "assembled LU") if baseline else ("bordered",)
     print(f"trimmed case 3 (lift {LIFT_TARGET / 1e3:.1f} kN, half wing); medians of {N_RUNS} optimiser iterations; "
-          f"point linear solver: TrimBorderedSolver ('bordered') or RefinedDirectSolver ('assembled LU')")
+          f"the trim group's linear solver: TrimBorderedSolver ('bordered') or RefinedDirectSolver ('assembled LU')")
     print(f"{'elements':>8s} {'boxes':>6s} {'solver':>13s} {'analysis s':>10s} {'Newton it':>9s} {'rev totals s':>12s} "
-          f"{'alpha deg':>9s} {'dCDi/dL_target 1/N':>18s}")
+          f"{'alpha deg':>9s} {'dCDi/dL_target 1/N':>18s} {'peak RSS MB':>11s}")
     for h in sizes:
         for boxes in ("coarse", "fine"):
             for solver in solvers:
                 r = bench(h, boxes, solver != "bordered")
                 print(f"{r['elements']:8d} {r['boxes']:6d} {solver:>13s} {r['analysis']:10.3f} {r['iters']:9d} "
-                      f"{r['rev']:12.3f} {r['alpha']:9.4f} {r['dcdi']:18.6e}", flush=True)
+                      f"{r['rev']:12.3f} {r['alpha']:9.4f} {r['dcdi']:18.6e} "
+                      f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0:11.0f}", flush=True)
 
 
 if __name__ == "__main__":
