@@ -56,10 +56,12 @@ def definition(element_size, boxes, linear_solver="direct"):
                            section="wingbox", solver=solver)
 
 
-def build(element_size, boxes, mode, linear_solver="direct"):
+def build(element_size, boxes, mode, linear_solver="direct", point=CASE3, flight_input=("case3.alpha", "deg")):
+    """The benchmark problem, set up: the 20 design variables (``flight_input``: the point's input
+    among them with its units, alpha, or lift_target for a trimmed point) and 11 responses."""
     d = definition(element_size, boxes, linear_solver)
     prob = om.Problem(reports=False)
-    prob.model.add_subsystem("model", StaticAeroelasticModel(definition=d, points=[CASE3], geometry_partials=True),
+    prob.model.add_subsystem("model", StaticAeroelasticModel(definition=d, points=[point], geometry_partials=True),
                              promotes=["*"])
     ne = d.folding_wing().beam_layout.n_elements
     prob.model.add_design_var("twist_cp")
@@ -67,13 +69,13 @@ def build(element_size, boxes, mode, linear_solver="direct"):
     prob.model.add_design_var("winglet_twist")
     prob.model.add_design_var("t_skin", indices=np.linspace(0, ne - 1, 6).astype(int))
     prob.model.add_design_var("t_spar", indices=np.linspace(0, ne - 1, 4).astype(int))
-    prob.model.add_design_var("case3.alpha", units="deg")
+    prob.model.add_design_var(flight_input[0], units=flight_input[1])
     prob.model.add_design_var("case3.mach")
     prob.model.add_objective("case3.CDi")
     for r in RESPONSES:
         prob.model.add_constraint(r, upper=1e30)
     prob.setup(mode=mode)
-    set_flight_points(prob, [CASE3])
+    set_flight_points(prob, [point])
     return prob, d
 
 
@@ -87,30 +89,39 @@ def median_time(fn, n=N_RUNS):
 
 
 def set_design(prob, k, base):
-    """Design k (k = 0, 1, ...) near the start, as an optimiser's iterate: every design variable
-    moves, so every cache (AIC and its LU, G, the beam factorisation) is rebuilt in the analysis."""
+    """Design k (k = 0, 1, ...) near the start, as an optimiser's iterate: the shape, structure and
+    Mach move, so every cache (AIC and its LU, G, the beam factorisation) is rebuilt in the analysis.
+    Returns the step s; the caller moves the point's own flight input with it."""
     s = 0.01 * (k + 1)
     prob.set_val("twist_cp", np.linspace(1.0, -1.0, 6) * 10.0 * s)
     prob.set_val("cant", 45.0 + 100.0 * s)
     prob.set_val("winglet_twist", 50.0 * s)
     prob.set_val("t_skin", base["t_skin"] * (1.0 + s))
     prob.set_val("t_spar", base["t_spar"] * (1.0 + s))
-    prob.set_val("case3.alpha", 8.0 + 10.0 * s, units="deg")
     prob.set_val("case3.mach", 0.4 + 0.5 * s)
+    return s
 
 
-def time_iterations(prob, move):
+def set_design_alpha(prob, k, base):
+    """set_design, and alpha moves too (the untrimmed point)."""
+    prob.set_val("case3.alpha", 8.0 + 10.0 * set_design(prob, k, base), units="deg")
+
+
+def time_iterations(prob, move, after=None):
     """Medians over N_RUNS optimiser iterations k: move(k) sets a design, then run_model and
-    compute_totals are timed. Returns (analysis s, totals s)."""
+    compute_totals are timed; after(k, totals), if given, runs untimed at the end of each.
+    Returns (analysis s, totals s)."""
     t_an, t_tot = [], []
     for k in range(N_RUNS):
         move(k)
         t0 = time.perf_counter()
         prob.run_model()
         t1 = time.perf_counter()
-        prob.compute_totals()
+        totals = prob.compute_totals()
         t_an.append(t1 - t0)
         t_tot.append(time.perf_counter() - t1)
+        if after is not None:
+            after(k, totals)
     return float(np.median(t_an)), float(np.median(t_tot))
 
 
@@ -126,7 +137,7 @@ def bench(element_size, boxes, linear_solver, modes=("fwd", "rev", "auto")):
             row["auto"] = prob._mode
             continue
         base = {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
-        t_an, row[mode] = time_iterations(prob, lambda k: set_design(prob, k, base))
+        t_an, row[mode] = time_iterations(prob, lambda k: set_design_alpha(prob, k, base))
         row["analysis"] = min(row.get("analysis", np.inf), t_an)
         alpha = [8.0]
 

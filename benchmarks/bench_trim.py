@@ -17,52 +17,31 @@ ru_maxrss of the process so far (the high-water mark up to that row).
 """
 import resource
 import sys
-import time
 
 import numpy as np
-import openmdao.api as om
 
+import bench_totals
 from aeroelastic_components.coupled_linear_solvers import RefinedDirectSolver
 from aeroelastic_components.presets.atr72 import ELEMENT_SIZES_M
-from aeroelastic_components.static_model import FlightPoint, StaticAeroelasticModel, set_flight_points
-
-from bench_totals import N_RUNS, RESPONSES, definition
+from aeroelastic_components.static_model import FlightPoint
+from bench_totals import N_RUNS
 
 LIFT_TARGET = 23000.0 * 9.80665 / 2.0
 POINT = FlightPoint("case3", alpha_deg=8.0, mach=0.4, q=11348.4, lift_target=LIFT_TARGET)
 
 
 def build(element_size, boxes, baseline):
-    d = definition(element_size, boxes, "lbgs")
-    prob = om.Problem(reports=False)
-    prob.model.add_subsystem("model", StaticAeroelasticModel(definition=d, points=[POINT], geometry_partials=True),
-                             promotes=["*"])
-    ne = d.folding_wing().beam_layout.n_elements
-    for name, idx in (("twist_cp", None), ("cant", None), ("winglet_twist", None),
-                      ("t_skin", np.linspace(0, ne - 1, 6).astype(int)),
-                      ("t_spar", np.linspace(0, ne - 1, 4).astype(int)), ("case3.lift_target", None),
-                      ("case3.mach", None)):
-        prob.model.add_design_var(name, indices=idx)
-    prob.model.add_objective("case3.CDi")
-    for r in RESPONSES:
-        prob.model.add_constraint(r, upper=1e30)
-    prob.setup(mode="rev")
+    """bench_totals' problem with the trimmed point; ``baseline``: its trim group solved by the LU."""
+    prob, d = bench_totals.build(element_size, boxes, "rev", "lbgs", point=POINT,
+                                 flight_input=("case3.lift_target", None))
     if baseline:
         prob.model._get_subsystem("model.case3.trim").linear_solver = RefinedDirectSolver(assemble_jac=True)
-    set_flight_points(prob, [POINT])
     return prob, d
 
 
 def move(prob, k, base):
-    """Design k: every design variable moves (an optimiser's iterate; alpha starts from the last trim)."""
-    s = 0.01 * (k + 1)
-    prob.set_val("twist_cp", np.linspace(1.0, -1.0, 6) * 10.0 * s)
-    prob.set_val("cant", 45.0 + 100.0 * s)
-    prob.set_val("winglet_twist", 50.0 * s)
-    prob.set_val("t_skin", base["t_skin"] * (1.0 + s))
-    prob.set_val("t_spar", base["t_spar"] * (1.0 + s))
-    prob.set_val("case3.lift_target", LIFT_TARGET * (1.0 + s))
-    prob.set_val("case3.mach", 0.4 + 0.5 * s)
+    """Design k: bench_totals.set_design and the lift target (alpha starts from the last trim)."""
+    prob.set_val("case3.lift_target", LIFT_TARGET * (1.0 + bench_totals.set_design(prob, k, base)))
 
 
 def bench(element_size, boxes, baseline):
@@ -71,23 +50,19 @@ def bench(element_size, boxes, baseline):
     prob.compute_totals()
     base = {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
     newton = prob.model._get_subsystem("model.case3.trim").nonlinear_solver
-    t_an, t_rev, iters = [], [], []
-    for k in range(N_RUNS):
-        move(prob, k, base)
-        t0 = time.perf_counter()
-        prob.run_model()
-        t1 = time.perf_counter()
-        iters.append(newton._iter_count)
-        J = prob.compute_totals()
-        t_an.append(t1 - t0)
-        t_rev.append(time.perf_counter() - t1)
+    iters, last = [], {}
+
+    def record(k, totals):
+        iters.append(newton._iter_count)                         # (compute_totals runs no Newton)
+        last["J"] = totals
+    t_an, t_rev = bench_totals.time_iterations(prob, lambda k: move(prob, k, base), record)
     lift = prob.get_val("case3.lift", units="N")[0]
     if abs(lift / prob.get_val("case3.lift_target", units="N")[0] - 1.0) > 1e-8:
         raise RuntimeError(f"trim missed its target: lift {lift} N")
     fw = d.folding_wing()
-    return dict(elements=fw.beam_layout.n_elements, boxes=fw.aero_layout.n_boxes, analysis=np.median(t_an),
-                rev=np.median(t_rev), iters=int(np.median(iters)), alpha=prob.get_val("case3.alpha")[0],
-                dcdi=J["case3.CDi", "case3.lift_target"][0, 0])
+    return dict(elements=fw.beam_layout.n_elements, boxes=fw.aero_layout.n_boxes, analysis=t_an, rev=t_rev,
+                iters=int(np.median(iters)), alpha=prob.get_val("case3.alpha")[0],
+                dcdi=last["J"]["case3.CDi", "case3.lift_target"][0, 0])
 
 
 def main(quick=False, baseline=False):
