@@ -70,7 +70,8 @@ class TrimBorderedSolver(om.LinearBlockGS):
     # ---- forward: J d = r ----
     def _sweep_fwd(self, system, rhs, alpha):
         """d_outputs of the chain for d_alpha = alpha and right-hand side rhs; returns them and the
-        balance's linear residual j_a.d."""
+        balance's linear residual j_a.d. (The sweep is LinearBlockGS's without the balance: the
+        balance's default solve_linear, the identity, would overwrite the eliminated state.)"""
         self._rhs_vec[:] = rhs
         self._balance._doutputs.set_val(alpha)
         for sub in self._chain:

@@ -18,6 +18,7 @@ import numpy as np
 import openmdao.api as om
 
 from aeroelastic_components.layout import AeroLayout
+from .box_geometry import box_corner_indices, _cross, _dot, _skew
 
 
 def lift_direction(alpha_deg):
@@ -25,7 +26,6 @@ def lift_direction(alpha_deg):
     a = alpha_deg * (np.pi / 180.0)
     return (np.array([-np.sin(a), 0.0 * a, np.cos(a)]),
             np.array([-np.cos(a), 0.0 * a, -np.sin(a)]) * (np.pi / 180.0))
-from .box_geometry import box_corner_indices, _cross, _dot, _skew
 
 
 class AeroForceFunctionals(om.ExplicitComponent):
