@@ -22,11 +22,11 @@ DESIGN = {"twist_cp": None, "cant": None, "winglet_twist": None, "t_skin": [0, 1
           "p.q": None}
 
 
-def _problem(mode, direct=False, reference=False, cant=45.0, coupling="linear", design=DESIGN):
+def _problem(mode, direct=False, reference=False, cant=45.0, coupling="linear", design=DESIGN, linear_solver="lbgs"):
     """The trimmed model, run. ``direct``: the trim group's linear solver replaced by the assembled LU.
     ``reference``: the difference reference, both Newtons run to the round-off floor (as in
     test_totals_coupled: a perturbed run must not stop at a tolerance a 1e-5 step can hide in)."""
-    kw = dict(linear_solver="direct", atol=1e-14, rtol=1e-16) if reference else {}
+    kw = dict(linear_solver="direct", atol=1e-14, rtol=1e-16) if reference else dict(linear_solver=linear_solver)
     prob = model_problem(coarse_definition(cant=cant, coupling=coupling, **kw), [POINT], mode=mode,
                          design_vars=design)
     trim = prob.model._get_subsystem("model.p.trim")
@@ -148,15 +148,9 @@ def test_trim_totals_with_every_loop_linear_solver():
     # the bordered sweep runs the loop with its own linear solver, whichever it is: the trimmed
     # totals with the loop's 'direct' and 'krylov' solvers equal the default 'lbgs' ones (< 1e-9
     # of each block's largest entry; measured 1.4e-10)
-    def totals(linear_solver, mode):
-        prob = model_problem(coarse_definition(cant=45.0, linear_solver=linear_solver), [POINT], mode=mode,
-                             design_vars=DESIGN)
-        prob.set_val("twist_cp", [1.0, 0.5, -1.0])
-        prob.run_model()
-        return analytic_totals(prob, FUNCTIONALS, DESIGN)
-    ref = totals("lbgs", "rev")
+    ref = analytic_totals(_problem("rev"), FUNCTIONALS, DESIGN)
     for linear_solver in ("direct", "krylov"):
         for mode in ("fwd", "rev"):
-            J = totals(linear_solver, mode)
+            J = analytic_totals(_problem(mode, linear_solver=linear_solver), FUNCTIONALS, DESIGN)
             worst = max(np.abs(J[k] - ref[k]).max() / max(np.abs(ref[k]).max(), 1e-30) for k in ref)
             assert worst < 1e-9, (linear_solver, mode, worst)
