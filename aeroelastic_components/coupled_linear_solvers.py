@@ -41,6 +41,10 @@ class LoopBlockGS(om.LinearBlockGS):
       converged adjoint (the last sweep runs with it). The Krylov sweeps, T v, run with the
       loop's own inputs only and a zero right-hand side.
 
+    * Parallel right-hand sides. Adjoint solutions are kept until the next linearisation; an adjoint
+      right-hand side that is a multiple of a kept one (lift and CL) is answered without a sweep, as
+      OpenMDAO's DirectSolver does with its ``rhs_checking`` (``kept_adjoints``; ``n_reused`` counts).
+
     ``maxiter`` counts sweeps. A forward solve that does not converge is reported as OpenMDAO does
     (Newton's own test then decides); an adjoint that does not converge raises AnalysisError.
     """
@@ -48,10 +52,23 @@ class LoopBlockGS(om.LinearBlockGS):
     def _declare_options(self):
         super()._declare_options()
         self.options.declare("restart", default=30, types=int, lower=1, desc="GMRES restart length (sweeps)")
+        self.options.declare("kept_adjoints", default=12, types=int, lower=0,
+                             desc="adjoint solutions kept per linearisation for right-hand sides parallel "
+                                  "to an earlier one (0: none)")
 
     def _setup_solvers(self, system, depth):
         super()._setup_solvers(system, depth)
         self._carried = {}
+        self._adjoints = []
+        self.n_reused = 0
+
+    def _linearize(self):
+        super()._linearize()
+        self._adjoints = []
+
+    def _set_complex_step_mode(self, active):
+        super()._set_complex_step_mode(active)
+        self._adjoints = []
 
     def _carried_state(self, adjoint):
         """Indices of the state a sweep carries and the subsystem (block) of each: fwd every
@@ -71,6 +88,8 @@ class LoopBlockGS(om.LinearBlockGS):
 
     def _solve(self):
         outer_scope_in = self._scope_in
+        if self._mode == "rev" and self._reuse_adjoint():
+            return
         try:
             done = self._iterate()
         finally:
@@ -80,6 +99,37 @@ class LoopBlockGS(om.LinearBlockGS):
             # reverse mode this forms the external products)
             self._single_iteration()
             self._iter_count += 1
+            if self._mode == "rev" and self.options["kept_adjoints"]:
+                self._keep_adjoint()
+
+    def _loop_vectors(self):
+        system = self._system()
+        return system._doutputs, system._dresiduals, system._dinputs
+
+    def _keep_adjoint(self):
+        """Keep this solve's right-hand side, scope and end state (d_outputs, d_residuals, d_inputs:
+        the adjoint and its external products), the newest ``kept_adjoints``."""
+        state = tuple(v.asarray(copy=True) for v in self._loop_vectors())
+        self._adjoints = (self._adjoints + [(self._rhs_vec.copy(), self._scope_out, self._scope_in, state)]
+                          )[-self.options["kept_adjoints"]:]
+
+    def _reuse_adjoint(self):
+        """If the right-hand side is a multiple s of a kept one with the same scope (to 1e-3 rtol:
+        CL and lift, lift = q S CL, reach the loop as parallel seeds), set the end state to s times
+        the kept one, with no sweep (the state is linear in the right-hand side), and return True."""
+        self._update_rhs_vec()
+        b = self._rhs_vec
+        for rhs, scope_out, scope_in, state in self._adjoints:
+            if scope_out != self._scope_out or scope_in != self._scope_in:
+                continue
+            s = (b @ rhs) / (rhs @ rhs)
+            if np.linalg.norm(b - s * rhs) <= 1e-3 * self.options["rtol"] * np.linalg.norm(b):
+                for vec, kept in zip(self._loop_vectors(), state):
+                    vec.set_val(s * kept)
+                self._iter_count = 0
+                self.n_reused += 1
+                return True
+        return False
 
     def _sweep(self, state, z):
         """S(z): one block Gauss-Seidel sweep from the carried state z (_carried_state entries;

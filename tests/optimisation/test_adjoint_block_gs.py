@@ -14,6 +14,7 @@ sizing (skin / spar thickness: through the section properties, external too) and
 import numpy as np
 import openmdao.api as om
 import pytest
+from openmdao.utils.assert_utils import assert_near_equal
 
 from aeroelastic_components import coupled
 from aeroelastic_components.coupled_linear_solvers import LoopBlockGS
@@ -91,6 +92,34 @@ def test_adjoint_matches_direct_and_forward(coupling, monkeypatch):
     # ~log(1e-10)/log(0.1) = 10 the rate allows): not run to maxiter (200) as before
     assert len(sweeps) == 10
     assert max(sweeps) <= 20
+    # lift = q S CL: its seed at the loop is parallel to CL's (to 8e-16 here) and takes the kept
+    # adjoint, no sweep; the lift rows above are checked against the forward solves with the rest
+    assert sweeps.count(0) == 1
+
+
+def test_kept_adjoint_is_not_reused_after_a_new_linearisation(monkeypatch):
+    """CL's adjoint kept at one design must not answer lift's seed at the next one."""
+    sweeps = []
+    solve = LoopBlockGS._solve
+
+    def counted(self):
+        solve(self)
+        sweeps.append(self._iter_count)
+    monkeypatch.setattr(LoopBlockGS, "_solve", counted)
+    prob = _problem("lbgs", "rev", "linear")
+    loop = prob.model._get_subsystem("model.p.coupled").linear_solver
+    prob.compute_totals(of=["p.CL"], wrt=list(DESIGN))
+    prob.set_val("cant", 50.0)
+    prob.run_model()
+    sweeps.clear()
+    J = prob.compute_totals(of=["p.lift"], wrt=list(DESIGN))
+    assert sweeps[-1] > 0 and loop.n_reused == 0
+    fresh = _problem("lbgs", "rev", "linear")
+    fresh.set_val("cant", 50.0)
+    fresh.run_model()
+    ref = fresh.compute_totals(of=["p.lift"], wrt=list(DESIGN))
+    for wrt in DESIGN:
+        assert_near_equal(J["p.lift", wrt], ref["p.lift", wrt], 1e-9)
 
 
 def test_adjoint_not_converged_is_an_error():
