@@ -57,17 +57,18 @@ class CirculationFunctionals(om.ExplicitComponent):
         self._lkey = key
         self.declare_partials("span_loading", "x_aero", rows=self._lrows, cols=self._lcols)
 
-    def _drag(self, g, gamma):
+    def _trefftz_plane(self, g, gamma):
+        """Wake vortices (vy, vz, vg) and the strip midpoints (py, pz) and normals (my, mz)."""
         vy, vz, vg = trefftz_vortices(g, gamma, self.options["symmetric"])
         mid = 0.5 * (g.a + g.b)
         lb = g.b - g.a
         my, mz = np.ascontiguousarray(-lb[:, 2]), np.ascontiguousarray(lb[:, 1])
         py, pz = np.ascontiguousarray(mid[:, 1]), np.ascontiguousarray(mid[:, 2])
-        if np.iscomplexobj(gamma) or np.iscomplexobj(py):
-            vw = _trefftz_normalwash_reference(py, pz, vy, vz, vg)
-        else:
-            vw = vk.trefftz_normalwash(py, pz, vy, vz, vg)
-        return -np.sum(gamma * (vw[:, 0] * my + vw[:, 1] * mz)), (vy, vz, vg, py, pz, my, mz, vw)
+        return vy, vz, vg, py, pz, my, mz
+
+    @staticmethod
+    def _drag(gamma, vw, my, mz):
+        return -np.sum(gamma * (vw[:, 0] * my + vw[:, 1] * mz))
 
     def _loading(self, g, gamma):
         ns = self._n_strips
@@ -83,8 +84,12 @@ class CirculationFunctionals(om.ExplicitComponent):
     def compute(self, inputs, outputs):
         g = box_geometry(inputs["x_aero"], self._corners)
         gamma = inputs["circulation"]
-        d, _ = self._drag(g, gamma)
-        outputs["CDi"] = d / inputs["s_ref"][0]
+        vy, vz, vg, py, pz, my, mz = self._trefftz_plane(g, gamma)
+        if np.iscomplexobj(gamma) or np.iscomplexobj(py):
+            vw = _trefftz_normalwash_reference(py, pz, vy, vz, vg)
+        else:
+            vw = vk.trefftz_normalwash(py, pz, vy, vz, vg)
+        outputs["CDi"] = self._drag(gamma, vw, my, mz) / inputs["s_ref"][0]
         outputs["span_loading"] = self._loading(g, gamma)[0]
 
     def compute_partials(self, inputs, partials):
@@ -93,9 +98,10 @@ class CirculationFunctionals(om.ExplicitComponent):
         g = box_geometry(inputs["x_aero"], self._corners)
         gamma = np.ascontiguousarray(inputs["circulation"])
         s = inputs["s_ref"][0]
-        d, (vy, vz, vg, py, pz, my, mz, vw) = self._drag(g, gamma)
-        partials["CDi", "s_ref"] = -d / s ** 2
-        gp, gv, gg = vk.trefftz_drag_gradients(py, pz, my, mz, vy, vz, vg, gamma)
+        vy, vz, vg, py, pz, my, mz = self._trefftz_plane(g, gamma)
+        # (the velocities vw come with the gradients: one pass over the point-vortex pairs)
+        gp, gv, gg, vw = vk.trefftz_drag_gradients(py, pz, my, mz, vy, vz, vg, gamma)
+        partials["CDi", "s_ref"] = -self._drag(gamma, vw, my, mz) / s ** 2
         sym = self.options["symmetric"]
         # D = -sum_i gamma_i (vw_i . m_i): explicit dependence on gamma (points) and via vortex strengths
         dD_dgam = -(vw[:, 0] * my + vw[:, 1] * mz)

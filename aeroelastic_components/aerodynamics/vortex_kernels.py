@@ -285,14 +285,15 @@ def trefftz_normalwash(py, pz, vy, vz, vgam):
 @njit(cache=True, fastmath=False)
 def _trefftz_pair(ry, rz, my, mz):
     """Point-vortex pair term of the Trefftz drag, s = (-rz my + ry mz) / r2 with r = p - v and
-    r2 = |r|^2, and its gradient (d s / d ry, d s / d rz); zeros for a point at the vortex (r2 = 0)."""
+    r2 = |r|^2, its gradient (d s / d ry, d s / d rz) and the pair's velocity per unit 2 pi
+    Gamma, (-rz, ry) / r2; zeros for a point at the vortex (r2 = 0)."""
     r2 = ry * ry + rz * rz
     if not r2 > 0.0:
-        return 0.0, 0.0, 0.0
+        return 0.0, 0.0, 0.0, 0.0, 0.0
     num = -rz * my + ry * mz
     dsy = mz / r2 - 2.0 * ry * num / (r2 * r2)
     dsz = -my / r2 - 2.0 * rz * num / (r2 * r2)
-    return num / r2, dsy, dsz
+    return num / r2, dsy, dsz, -rz / r2, ry / r2
 
 
 @njit(cache=True, parallel=True, fastmath=False)
@@ -300,7 +301,8 @@ def trefftz_drag_gradients(py, pz, my, mz, vy, vz, vgam, pgam):
     """Gradients of D = -sum_i pgam_i (v_i my_i + w_i mz_i), (v_i, w_i) induced at (py_i, pz_i).
 
     Returns d D / d (py, pz) (n_p, 2), d D / d (vy, vz) (n_v, 2) and d D / d vgam (n_v,),
-    with (my, mz) and pgam held fixed. One pass over the (point, vortex) pairs: the points are
+    with (my, mz) and pgam held fixed, and the velocities (v, w) (n_p, 2) of trefftz_normalwash
+    (for D itself). One pass over the (point, vortex) pairs: the points are
     split into TREFFTZ_BLOCKS blocks, one per parallel iteration, each summing its vortex gradients
     into its own row of a (blocks, n_v) buffer (no race, no (n_p, n_v) temporary), summed at the end.
     """
@@ -309,24 +311,31 @@ def trefftz_drag_gradients(py, pz, my, mz, vy, vz, vgam, pgam):
     inv2pi = 0.5 / np.pi
     n_blk = min(n, TREFFTZ_BLOCKS)
     gp = np.zeros((n, 2))
+    vw = np.zeros((n, 2))
     bv = np.zeros((n_blk, m, 3))          # per block: -sum_i pgam_i d s_ik / d (ry, rz), sum_i pgam_i s_ik
     for blk in prange(n_blk):
         for i in range(blk * n // n_blk, (blk + 1) * n // n_blk):
             sy = 0.0
             sz = 0.0
+            sv = 0.0
+            sw = 0.0
             pg = pgam[i]
             for k in range(m):
-                s_ik, dsy, dsz = _trefftz_pair(py[i] - vy[k], pz[i] - vz[k], my[i], mz[i])
+                s_ik, dsy, dsz, uv, uw = _trefftz_pair(py[i] - vy[k], pz[i] - vz[k], my[i], mz[i])
                 sy += vgam[k] * dsy
                 sz += vgam[k] * dsz
+                sv += vgam[k] * uv
+                sw += vgam[k] * uw
                 bv[blk, k, 0] -= pg * dsy
                 bv[blk, k, 1] -= pg * dsz
                 bv[blk, k, 2] += pg * s_ik
             gp[i, 0] = -pg * inv2pi * sy
             gp[i, 1] = -pg * inv2pi * sz
+            vw[i, 0] = inv2pi * sv
+            vw[i, 1] = inv2pi * sw
     tot = bv.sum(axis=0)
     gv = np.empty((m, 2))
     gv[:, 0] = -vgam * inv2pi * tot[:, 0]
     gv[:, 1] = -vgam * inv2pi * tot[:, 1]
     gg = -inv2pi * tot[:, 2]
-    return gp, gv, gg
+    return gp, gv, gg, vw

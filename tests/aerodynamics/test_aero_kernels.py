@@ -57,3 +57,19 @@ def test_compiled_aic_equals_numpy_reference(symmetric):
     a_numba = influence_matrix(g, 0.4, symmetric)
     a_ref = aic_matrix_reference(g.control, g.normal, g.a, g.b, 0.4, symmetric)
     np.testing.assert_allclose(a_numba, a_ref, rtol=1e-13, atol=1e-13 * np.abs(a_ref).max())
+
+
+def test_trefftz_gradient_kernel_velocities_equal_the_normalwash_kernels():
+    """The (v, w) that trefftz_drag_gradients returns (for D in the partials) == trefftz_normalwash
+    and its numpy twin, to 1e-13, with points that sit on a vortex (they get zero from it)."""
+    from aeroelastic_components.aerodynamics.circulation_functionals_comp import _trefftz_normalwash_reference
+    rng = np.random.default_rng(3)
+    vy, vz, vg = rng.uniform(-1, 1, 40), rng.uniform(-0.2, 0.2, 40), rng.standard_normal(40)
+    py = np.concatenate([rng.uniform(-1, 1, 25), vy[:5]])
+    pz = np.concatenate([rng.uniform(-0.2, 0.2, 25), vz[:5]])
+    my, mz, pg = rng.standard_normal(30), rng.standard_normal(30), rng.standard_normal(30)
+    vw = vk.trefftz_drag_gradients(py, pz, my, mz, vy, vz, vg, pg)[3]
+    ref = _trefftz_normalwash_reference(py, pz, vy, vz, vg)
+    scale = np.abs(ref).max()
+    np.testing.assert_allclose(vw, vk.trefftz_normalwash(py, pz, vy, vz, vg), rtol=0, atol=1e-13 * scale)
+    np.testing.assert_allclose(vw, ref, rtol=0, atol=1e-13 * scale)
