@@ -156,24 +156,35 @@ def aic_matrix(cp, nrm, pa, pb, sigma, symmetric):
 
 
 @njit(cache=True, parallel=True, fastmath=False)
-def aic_gamma_derivatives(cp, nrm, pa, pb, gamma, sigma, symmetric, corners, n_points, want_jac=True):
+def aic_gamma_derivatives(cp, nrm, pa, pb, gamma, sigma, symmetric, corners, n_points, want_jac=True, out=None):
     """Derivatives of the normalwash R_j = sum_k A_jk Gamma_k w.r.t. the geometry.
+
+    out : None or a C-contiguous float (n_j, 3 n_points) array that receives jac_vortex (it is
+          overwritten: the component's own subjacobian, no 8 n_j 3 n_points-byte temporary and copy)
 
     Returns
     -------
     jac_vortex : (n_j, 3 n_points) d R_j / d corners through the bound-vortex ends of all boxes
-                 (a_k = 0.75 P00 + 0.25 P10, b_k = 0.75 P01 + 0.25 P11); (1, 1) zeros if not want_jac
+                 (a_k = 0.75 P00 + 0.25 P10, b_k = 0.75 P01 + 0.25 P11), ``out`` if given;
+                 (1, 1) zeros if not want_jac
     grad_cp    : (n_j, 3) d R_j / d C_j (physical coordinates)
     grad_n     : (n_j, 3) d R_j / d n_j (unit normal treated as independent)
     d_sigma    : (n_j,) d R_j / d sigma
     """
     nj = cp.shape[0]
     nk = pa.shape[0]
-    jac = np.zeros((nj, 3 * n_points)) if want_jac else np.zeros((1, 1))
+    if not want_jac:
+        jac = np.zeros((1, 1))
+    elif out is None:
+        jac = np.empty((nj, 3 * n_points))
+    else:
+        jac = out
     gcp = np.zeros((nj, 3))
     gn = np.zeros((nj, 3))
     dsig = np.zeros(nj)
     for j in prange(nj):
+        if want_jac:
+            jac[j, :] = 0.0
         cx0, cy, cz = cp[j, 0], cp[j, 1], cp[j, 2]
         px = sigma * cx0
         nx0, ny, nz = nrm[j, 0], nrm[j, 1], nrm[j, 2]

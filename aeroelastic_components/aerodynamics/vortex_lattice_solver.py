@@ -53,6 +53,7 @@ class VortexLatticeSolver(om.ImplicitComponent):
                         desc="horseshoe circulation per unit free-stream speed, Gamma / V")
         self._key = None
         self._geom_key = None
+        self._aic_in_partials = None   # (AIC key, subjacobian array) of the AIC last copied into the partials
         self.n_factorizations = 0  # AIC builds + LU factorisations so far (diagnostic)
 
     def setup_partials(self):
@@ -99,7 +100,12 @@ class VortexLatticeSolver(om.ImplicitComponent):
 
     def linearize(self, inputs, outputs, partials):
         A = self._aic(inputs)
-        partials["circulation", "circulation"] = A
+        # dR/dGamma = A, copied only when A changed (26 MB at 1800 boxes; Newton relinearises at one A)
+        sub = partials["circulation", "circulation"]
+        if self._aic_in_partials is None or self._aic_in_partials[0] != self._key \
+                or self._aic_in_partials[1] is not sub:
+            partials["circulation", "circulation"] = A
+            self._aic_in_partials = (self._key, sub)
         if not (self.options["mach_partials"] or self.options["geometry_partials"]):
             return
         if {"x_aero", "mach"} <= self.frozen_inputs:
@@ -108,10 +114,15 @@ class VortexLatticeSolver(om.ImplicitComponent):
         sigma = check_mach(inputs["mach"])
         gamma = np.ascontiguousarray(outputs["circulation"].real)
         n_p = self.options["layout"].n_points
+        out = None
+        if self.options["geometry_partials"]:
+            sub = partials["circulation", "x_aero"]     # the kernel writes dR/dx_aero into it
+            if sub.dtype == np.float64 and sub.flags.c_contiguous:
+                out = sub
         jac, gcp, gn, dsig = vk.aic_gamma_derivatives(
             np.ascontiguousarray(g.control), np.ascontiguousarray(g.normal), np.ascontiguousarray(g.a),
             np.ascontiguousarray(g.b), gamma, sigma, self.options["symmetric"], self._corners.astype(np.int64), n_p,
-            self.options["geometry_partials"])
+            self.options["geometry_partials"], out)
         partials["circulation", "mach"] = (dsig * dsigma_dmach(inputs["mach"]))[:, None]
         if self.options["geometry_partials"]:
             # own control point and normal of each receiving box
@@ -121,7 +132,8 @@ class VortexLatticeSolver(om.ImplicitComponent):
             cols = (3 * self._corners[:, :, None] + np.arange(3)).reshape(-1, 12)
             rows = np.repeat(np.arange(len(gamma)), 12).reshape(-1, 12)
             np.add.at(jac, (rows, cols), own)
-            partials["circulation", "x_aero"] = jac
+            if jac is not out:
+                partials["circulation", "x_aero"] = jac
 
     def solve_linear(self, d_outputs, d_residuals, mode):
         if mode == "fwd":
