@@ -309,12 +309,20 @@ class BeamModel:
         K_sys : scipy.sparse.csc_matrix (6 n_nodes, 6 n_nodes), square, nonsingular
         P : scipy.sparse.csc_matrix (6 n_nodes, 6 n_nodes), load mapping
         """
+        _, w, kvals = self.system_values(x_struct0, section, hinge_axis, elements)
+        return self.matrices(kvals, w)
+
+    def system_values(self, x_struct0, section, hinge_axis=None, elements=None):
+        """What system_matrix is built from: the ElementSet, the row-operator weights w (10,) and
+        the values of K_sys on pattern_K (pattern order)."""
         h, _ = self.hinge_unit_axis(hinge_axis)
         es = self.elements_for(x_struct0, section) if elements is None else elements
         w = self.weights(h)
-        K = self.pattern_K.csc(self.pattern_K.values(es.Ke, w, self.constraint_values(h)))
-        P = self.pattern_P.csc(self.pattern_P.values(np.ones(self.n_dof), w))
-        return K, P
+        return es, w, self.pattern_K.values(es.Ke, w, self.constraint_values(h))
+
+    def matrices(self, kvals, w):
+        """K_sys and P (CSC) from system_values' K_sys values and weights."""
+        return self.pattern_K.csc(kvals), self.pattern_P.csc(self.pattern_P.values(np.ones(self.n_dof), w))
 
     def factorize(self, K_sys):
         """splu of K_sys; ValueError if singular."""

@@ -70,6 +70,8 @@ class BeamSolver(om.ImplicitComponent):
         self.declare_partials("u_struct", "f_struct", val=self._csr_f.matrix())
         self._lu = None
         self._lu_data = None
+        self._structure_inputs = ["x_struct0", *PROP_ORDER] + (["hinge_axis"] if m.hinge is not None else [])
+        self._structure_key = None
         self._pat_prop = SparsePattern(nd, ne, m.rop, m.dofs, np.repeat(np.arange(ne), 12).reshape(ne, 12))
         self._csr_prop = CsrPartial(self._pat_prop.rows, self._pat_prop.cols, (nd, ne))
         for key in PROP_ORDER:
@@ -94,16 +96,34 @@ class BeamSolver(om.ImplicitComponent):
     def _h(self, inputs):
         return inputs["hinge_axis"] if self.model.hinge is not None else None
 
+    def _structure(self, inputs):
+        """(ElementSet, weights w, K_sys values, K_sys, P) of the current structure, rebuilt only when
+        x_struct0, a section property or the hinge axis changed: the loads change in every coupled
+        iteration, and the Newton solvers evaluate the residual 2-4 times per step (assembling
+        K_sys: ~9 ms on 3011 elements, the residual's products 0.3 ms). Not cached under complex step."""
+        key = None if self.under_complex_step else \
+            b"".join(np.ascontiguousarray(inputs[name]).tobytes() for name in self._structure_inputs)
+        if key is None or key != self._structure_key:
+            es, w, kvals = self.model.system_values(inputs["x_struct0"], self._props(inputs), self._h(inputs))
+            self._structure_cache = (es, w, kvals) + self.model.matrices(kvals, w)
+            self._structure_key = key
+        return self._structure_cache
+
     def apply_nonlinear(self, inputs, outputs, residuals):
-        K, P = self.model.system_matrix(inputs["x_struct0"], self._props(inputs), self._h(inputs))
+        K, P = self._structure(inputs)[3:]
         residuals["u_struct"] = K @ outputs["u_struct"] - P @ inputs["f_struct"]
 
+    def _factorisation(self, inputs):
+        """splu of K_sys, refactorised only when its values changed: one per structure, new loads (a
+        new flight case) reuse it."""
+        _, _, kvals, K, _ = self._structure(inputs)
+        if self._lu is None or self._lu_data is None or not np.array_equal(self._lu_data, kvals):
+            self._lu, self._lu_data = self.model.factorize(K), kvals.copy()
+        return self._lu
+
     def solve_nonlinear(self, inputs, outputs):
-        K, P = self.model.system_matrix(inputs["x_struct0"], self._props(inputs), self._h(inputs))
-        if self._lu is None or self._lu_data is None or not np.array_equal(self._lu_data, K.data):
-            # one factorisation per structure: new loads (a new flight case) reuse it
-            self._lu, self._lu_data = self.model.factorize(K), K.data.copy()
-        u = self._lu.solve(P @ inputs["f_struct"])
+        P = self._structure(inputs)[4]
+        u = self._factorisation(inputs).solve(P @ inputs["f_struct"])
         if not np.all(np.isfinite(u)):
             raise ValueError(f"{self.msginfo}: singular structure (non-finite displacements)")
         outputs["u_struct"] = u
@@ -111,14 +131,10 @@ class BeamSolver(om.ImplicitComponent):
     def linearize(self, inputs, outputs, partials):
         m = self.model
         props, h_in = self._props(inputs), self._h(inputs)
-        h, _ = m.hinge_unit_axis(h_in)
-        es = m.elements_for(inputs["x_struct0"], props)
-        w = m.weights(h)
-        kvals = m.pattern_K.values(es.Ke, w, m.constraint_values(h))
+        es, w, kvals = self._structure(inputs)[:3]
         partials["u_struct", "u_struct"] = kvals
         partials["u_struct", "f_struct"] = self._csr_f.matrix(-m.pattern_P.values(np.ones(m.n_dof), w))
-        if self._lu is None or self._lu_data is None or not np.array_equal(self._lu_data, kvals):
-            self._lu, self._lu_data = m.factorize(m.pattern_K.csc(kvals)), kvals.copy()
+        self._factorisation(inputs)
         u = outputs["u_struct"]
         frozen = self.frozen_inputs
         if not frozen.issuperset(PROP_ORDER):

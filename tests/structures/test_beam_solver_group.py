@@ -74,3 +74,41 @@ def test_group_solution_equals_kernel():
     assert_near_equal(p["hinge_moment"], M_h, 1e-9)
     g_max = p["von_mises"].max() / AL2024.yield_stress - 1.0
     assert g_max <= p["failure"][0] <= g_max + np.log(p["von_mises"].size) / 50.0
+
+
+def test_structure_cache_follows_every_structural_input(monkeypatch):
+    """BeamSolver keeps K_sys for the last structure: after a change of x_struct0, a section
+    property (through t_skin) or the hinge axis the solution equals an uncached BeamModel.solve
+    (1e-12); a change of the loads alone solves again without reassembling K_sys."""
+    p, lay, x, f = build("rev")
+    beam = p.model.beam
+    assemblies = []
+    p.final_setup()
+    system_values = beam.model.system_values
+    monkeypatch.setattr(beam.model, "system_values", lambda *a, **k: assemblies.append(1) or system_values(*a, **k))
+    p.run_model()
+    model = BeamModel(lay, AL2024, hinge_stiffness=2.0e4)
+
+    def check(x_now, f_now, axis):
+        sec = wingbox_section(p["chord"], p["thickness_to_chord"], p["t_skin"], p["t_spar"])
+        assert_near_equal(p["u_struct"], model.solve(x_now, {k: sec[k] for k in PROPS}, f_now, hinge_axis=axis), 1e-12)
+
+    n0 = len(assemblies)
+    p["f_struct"] = 1.5 * f
+    p.run_model()
+    check(x, 1.5 * f, [1, 0, 0])
+    assert len(assemblies) == n0                         # loads only: K_sys reused
+    x2 = x.copy()
+    x2[1:, 0] += 0.05 * np.arange(1, lay.n_nodes)        # sweep the nodes back (the hinge pair stays coincident)
+    x2[lay.hinge[1], 0] = x2[lay.hinge[0], 0]
+    p["x_struct0"] = x2
+    p.run_model()
+    check(x2, 1.5 * f, [1, 0, 0])
+    p["t_skin"] = p["t_skin"] * 1.1
+    p.run_model()
+    check(x2, 1.5 * f, [1, 0, 0])
+    p["hinge_axis"] = [1.0, 0.1, 0.0]
+    p.run_model()
+    check(x2, 1.5 * f, [1.0, 0.1, 0.0])
+    assert len(assemblies) == n0 + 3
+    assert beam._structure_key is not None
