@@ -27,6 +27,7 @@ on the 1800-box meshes because of the dense AIC block).
 
     python benchmarks/bench_totals.py [--quick] [--rev-only] [--solver=direct|lbgs|krylov|plain_bgs]
     python benchmarks/bench_totals.py --oas-only   (the OpenAeroStruct comparison alone)
+    python benchmarks/bench_totals.py --breakdown  (where the finest model's reverse totals go)
     (--quick: the two 0.025 m models only; --rev-only: skip the forward totals, the slow column;
     --solver: the coupled group's linear solver, default lbgs)
 """
@@ -276,7 +277,67 @@ def oas_comparison():
         print(f"{'':>8s} OpenAeroStruct / this package: analysis {a_oas / a_us:.1f}x, rev totals {r_oas / r_us:.1f}x")
 
 
-if __name__ == "__main__" and "--oas-only" in sys.argv:
+# --- where the reverse totals go ------------------------------------------------------------------
+
+def breakdown(element_size=ELEMENT_SIZES_M[-1], boxes="fine"):
+    """The reverse totals of the finest model split by where the time goes: each component type's
+    linearisation, the coupled loop's adjoint solves (how many, how many sweeps) and the rest
+    (OpenMDAO's bookkeeping, the feed-forward products outside the loop). Medians over N_RUNS
+    optimiser iterations (as ``bench``), timed by wrapping the instances' _linearize and the loop
+    solver's solve."""
+    from openmdao.core.component import Component
+    prob, d = build(element_size, boxes, "rev", "lbgs")
+    prob.run_model()
+    prob.compute_totals()
+    times, solves = {}, []
+
+    def timed(key, fn, after=None):
+        def call(*args, **kw):
+            t0 = time.perf_counter()
+            out = fn(*args, **kw)
+            times[key] = times.get(key, 0.0) + time.perf_counter() - t0
+            if after is not None:
+                after()
+            return out
+        return call
+    for comp in prob.model.system_iter(recurse=True, typ=Component):
+        comp._linearize = timed(f"linearise {type(comp).__name__}", comp._linearize)
+    loop = prob.model._get_subsystem(f"model.{CASE3.name}.coupled").linear_solver
+    loop.solve = timed("adjoint solves of the loop", loop.solve, after=lambda: solves.append(loop._iter_count))
+    base = {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
+    rows, n_solves, n_sweeps, t_an, t_tot = [], [], [], [], []
+    for k in range(N_RUNS):
+        set_design_alpha(prob, k, base)
+        t0 = time.perf_counter()
+        prob.run_model()
+        t1 = time.perf_counter()
+        times.clear()
+        solves.clear()
+        prob.compute_totals()
+        t_tot.append(time.perf_counter() - t1)
+        t_an.append(t1 - t0)
+        rows.append(dict(times))
+        n_solves.append(sum(1 for n in solves if n > 0))
+        n_sweeps.append(sum(solves))
+    fw = d.folding_wing()
+    total = float(np.median(t_tot))
+    items = {key: float(np.median([r.get(key, 0.0) for r in rows])) for key in rows[0]}
+    print(f"reverse totals, {fw.beam_layout.n_elements} elements / {fw.aero_layout.n_boxes} boxes, medians of "
+          f"{N_RUNS} optimiser iterations: {total:.3f} s = {total / np.median(t_an):.2f} analyses "
+          f"({np.median(t_an):.3f} s)")
+    print(f"{'item':52s} {'s':>7s} {'share':>6s}")
+    for key, t in sorted(items.items(), key=lambda kv: -kv[1]):
+        if t >= 0.002:
+            label = key if not key.startswith("adjoint") else \
+                f"{key} ({int(np.median(n_solves))} solves, {int(np.median(n_sweeps))} sweeps)"
+            print(f"{label:52s} {t:7.3f} {100 * t / total:5.0f} %")
+    rest = total - sum(items.values())
+    print(f"{'the rest (bookkeeping, products outside the loop)':52s} {rest:7.3f} {100 * rest / total:5.0f} %")
+
+
+if __name__ == "__main__" and "--breakdown" in sys.argv:
+    breakdown()
+elif __name__ == "__main__" and "--oas-only" in sys.argv:
     oas_comparison()
 elif __name__ == "__main__":
     solver = [a.split("=")[1] for a in sys.argv if a.startswith("--solver=")]
