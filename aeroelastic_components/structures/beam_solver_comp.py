@@ -69,9 +69,10 @@ class BeamSolver(om.ImplicitComponent):
         self._csr_f = CsrPartial(pp.rows, pp.cols, (nd, nd))
         self.declare_partials("u_struct", "f_struct", val=self._csr_f.matrix())
         self._lu = None
-        self._lu_data = None
+        self._lu_version = None
         self._structure_inputs = ["x_struct0", *PROP_ORDER] + (["hinge_axis"] if m.hinge is not None else [])
         self._structure_key = None
+        self._structure_version = 0          # counts the rebuilds of the structure cache
         self._pat_prop = SparsePattern(nd, ne, m.rop, m.dofs, np.repeat(np.arange(ne), 12).reshape(ne, 12))
         self._csr_prop = CsrPartial(self._pat_prop.rows, self._pat_prop.cols, (nd, ne))
         for key in PROP_ORDER:
@@ -107,6 +108,7 @@ class BeamSolver(om.ImplicitComponent):
             es, w, kvals = self.model.system_values(inputs["x_struct0"], self._props(inputs), self._h(inputs))
             self._structure_cache = (es, w, kvals) + self.model.matrices(kvals, w)
             self._structure_key = key
+            self._structure_version += 1
         return self._structure_cache
 
     def apply_nonlinear(self, inputs, outputs, residuals):
@@ -114,11 +116,11 @@ class BeamSolver(om.ImplicitComponent):
         residuals["u_struct"] = K @ outputs["u_struct"] - P @ inputs["f_struct"]
 
     def _factorisation(self, inputs):
-        """splu of K_sys, refactorised only when its values changed: one per structure, new loads (a
-        new flight case) reuse it."""
-        _, _, kvals, K, _ = self._structure(inputs)
-        if self._lu is None or self._lu_data is None or not np.array_equal(self._lu_data, kvals):
-            self._lu, self._lu_data = self.model.factorize(K), kvals.copy()
+        """splu of K_sys, one per structure (the structure cache's version): new loads (a new flight
+        case) reuse it."""
+        K = self._structure(inputs)[3]
+        if self._lu is None or self._lu_version != self._structure_version:
+            self._lu, self._lu_version = self.model.factorize(K), self._structure_version
         return self._lu
 
     def solve_nonlinear(self, inputs, outputs):
