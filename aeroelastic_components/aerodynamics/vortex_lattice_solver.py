@@ -53,8 +53,8 @@ class VortexLatticeSolver(om.ImplicitComponent):
                         desc="horseshoe circulation per unit free-stream speed, Gamma / V")
         self._key = None
         self._geom_key = None
-        self._aic_in_partials = None   # (AIC key, subjacobian array) of the AIC last copied into the partials
-        self.n_factorizations = 0  # AIC builds + LU factorisations so far (diagnostic)
+        self.n_factorizations = 0  # AIC builds + LU factorisations so far (diagnostic; the AIC's version)
+        self._aic_in_partials = None   # (n_factorizations, subjacobian array) when the AIC was last copied there
 
     def setup_partials(self):
         n_b = self.options["layout"].n_boxes
@@ -102,10 +102,10 @@ class VortexLatticeSolver(om.ImplicitComponent):
         A = self._aic(inputs)
         # dR/dGamma = A, copied only when A changed (26 MB at 1800 boxes; Newton relinearises at one A)
         sub = partials["circulation", "circulation"]
-        if self._aic_in_partials is None or self._aic_in_partials[0] != self._key \
-                or self._aic_in_partials[1] is not sub:
+        last = self._aic_in_partials
+        if last is None or last[0] != self.n_factorizations or last[1] is not sub:
             partials["circulation", "circulation"] = A
-            self._aic_in_partials = (self._key, sub)
+            self._aic_in_partials = (self.n_factorizations, sub)
         if not (self.options["mach_partials"] or self.options["geometry_partials"]):
             return
         if {"x_aero", "mach"} <= self.frozen_inputs:
