@@ -88,6 +88,7 @@ class LoopBlockGS(om.LinearBlockGS):
 
     def _solve(self):
         outer_scope_in = self._scope_in
+        self._update_rhs_vec()
         if self._mode == "rev" and self._reuse_adjoint():
             return
         try:
@@ -117,7 +118,6 @@ class LoopBlockGS(om.LinearBlockGS):
         """If the right-hand side is a multiple s of a kept one with the same scope (to 1e-3 rtol:
         CL and lift, lift = q S CL, reach the loop as parallel seeds), set the end state to s times
         the kept one, with no sweep (the state is linear in the right-hand side), and return True."""
-        self._update_rhs_vec()
         b = self._rhs_vec
         for rhs, scope_out, scope_in, state in self._adjoints:
             if scope_out != self._scope_out or scope_in != self._scope_in:
@@ -140,11 +140,11 @@ class LoopBlockGS(om.LinearBlockGS):
         return state.asarray()[self._carried_idx]
 
     def _iterate(self):
-        """GMRES on (I - T) z = c; leaves the solution in the carried state. False if there is
+        """GMRES on (I - T) z = c (the right-hand side already in _rhs_vec); leaves the solution in
+        the carried state. False if there is
         nothing to solve (reverse mode, zero right-hand side: the adjoint is zero)."""
         system = self._system()
         adjoint = self._mode == "rev"
-        self._update_rhs_vec()
         self._iter_count = 0
         if adjoint and not np.any(self._rhs_vec):
             # (in fwd the external d_inputs drive the solve through every sweep, whatever the rhs)
