@@ -109,18 +109,43 @@ def set_design_alpha(prob, k, base):
     prob.set_val("case3.alpha", 8.0 + 10.0 * set_design(prob, k, base), units="deg")
 
 
-def time_iterations(prob, move, after=None):
+def seed_models(quick=False):
+    """(element size m, lattice) of the seed's 6 models in table order (quick: the two 0.025 m ones)."""
+    for h in ELEMENT_SIZES_M[:1] if quick else ELEMENT_SIZES_M:
+        for boxes in ("coarse", "fine"):
+            yield h, boxes
+
+
+def model_size(d):
+    """(beam elements, aero boxes) of a ModelDefinition."""
+    fw = d.folding_wing()
+    return fw.beam_layout.n_elements, fw.aero_layout.n_boxes
+
+
+def peak_rss_mb():
+    """ru_maxrss of this process so far, MB (the high-water mark)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def sizing_base(prob):
+    """The start thicknesses that set_design scales."""
+    return {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
+
+
+def time_iterations(prob, move, after=None, between=None):
     """Medians over N_RUNS optimiser iterations k: move(k) sets a design, then run_model and
-    compute_totals are timed; after(k, totals), if given, runs untimed at the end of each.
-    Returns (analysis s, totals s)."""
+    compute_totals are timed; between(k), if given, runs untimed between the two, after(k, totals)
+    at the end of each. Returns (analysis s, totals s)."""
     t_an, t_tot = [], []
     for k in range(N_RUNS):
         move(k)
         t0 = time.perf_counter()
         prob.run_model()
+        t_an.append(time.perf_counter() - t0)
+        if between is not None:
+            between(k)
         t1 = time.perf_counter()
         totals = prob.compute_totals()
-        t_an.append(t1 - t0)
         t_tot.append(time.perf_counter() - t1)
         if after is not None:
             after(k, totals)
@@ -138,7 +163,7 @@ def bench(element_size, boxes, linear_solver, modes=("fwd", "rev", "auto")):
         if mode == "auto":
             row["auto"] = prob._mode
             continue
-        base = {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
+        base = sizing_base(prob)
         t_an, row[mode] = time_iterations(prob, lambda k: set_design_alpha(prob, k, base))
         row["analysis"] = min(row.get("analysis", np.inf), t_an)
         alpha = [8.0]
@@ -150,24 +175,21 @@ def bench(element_size, boxes, linear_solver, modes=("fwd", "rev", "auto")):
         row["resolve"] = min(row.get("resolve", np.inf), median_time(resolve))
         row["n_dv"] = sum(m["size"] for m in prob.model.get_design_vars().values())
         row["n_resp"] = sum(m["size"] for m in prob.model.get_responses().values())
-        fw = d.folding_wing()
-        row["elements"], row["boxes"] = fw.beam_layout.n_elements, fw.aero_layout.n_boxes
-    row["rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+        row["elements"], row["boxes"] = model_size(d)
+    row["rss_mb"] = peak_rss_mb()
     return row
 
 
 def main(quick=False, linear_solver="lbgs", rev_only=False):
-    sizes = ELEMENT_SIZES_M[:1] if quick else ELEMENT_SIZES_M
     print(f"coupled linear solver: {linear_solver!r}; medians of {N_RUNS} optimiser iterations (new design, "
           f"analysis, totals)")
     print(f"{'elements':>8s} {'boxes':>6s} {'DVs':>4s} {'resp':>4s} {'analysis s':>10s} {'fwd s':>7s} {'rev s':>7s} "
           f"{'fwd/an':>7s} {'rev/an':>7s} {'auto':>5s} {'re-solve s':>10s} {'peak RSS MB':>11s}")
-    for h in sizes:
-        for boxes in ("coarse", "fine"):
-            r = bench(h, boxes, linear_solver, ("rev", "auto") if rev_only else ("fwd", "rev", "auto"))
-            print(f"{r['elements']:8d} {r['boxes']:6d} {r['n_dv']:4d} {r['n_resp']:4d} {r['analysis']:10.3f} "
-                  f"{r['fwd']:7.3f} {r['rev']:7.3f} {r['fwd'] / r['analysis']:7.2f} {r['rev'] / r['analysis']:7.2f} "
-                  f"{r['auto']:>5s} {r['resolve']:10.3f} {r['rss_mb']:11.0f}", flush=True)
+    for h, boxes in seed_models(quick):
+        r = bench(h, boxes, linear_solver, ("rev", "auto") if rev_only else ("fwd", "rev", "auto"))
+        print(f"{r['elements']:8d} {r['boxes']:6d} {r['n_dv']:4d} {r['n_resp']:4d} {r['analysis']:10.3f} "
+              f"{r['fwd']:7.3f} {r['rev']:7.3f} {r['fwd'] / r['analysis']:7.2f} {r['rev'] / r['analysis']:7.2f} "
+              f"{r['auto']:>5s} {r['resolve']:10.3f} {r['rss_mb']:11.0f}", flush=True)
     try:
         import openaerostruct  # noqa: F401
     except ImportError:
@@ -305,27 +327,19 @@ def breakdown(element_size=ELEMENT_SIZES_M[-1], boxes="fine"):
         comp._linearize = timed(f"linearise {type(comp).__name__}", comp._linearize)
     loop = prob.model._get_subsystem(f"model.{CASE3.name}.coupled").linear_solver
     loop.solve = timed("adjoint solves of the loop", loop.solve, after=lambda: solves.append(loop._iter_count))
-    base = {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
-    rows, n_solves, n_sweeps, t_an, t_tot = [], [], [], [], []
-    for k in range(N_RUNS):
-        set_design_alpha(prob, k, base)
-        t0 = time.perf_counter()
-        prob.run_model()
-        t1 = time.perf_counter()
-        times.clear()
-        solves.clear()
-        prob.compute_totals()
-        t_tot.append(time.perf_counter() - t1)
-        t_an.append(t1 - t0)
+    base = sizing_base(prob)
+    rows, n_solves, n_sweeps = [], [], []
+
+    def record(k, totals):
         rows.append(dict(times))
         n_solves.append(sum(1 for n in solves if n > 0))
         n_sweeps.append(sum(solves))
-    fw = d.folding_wing()
-    total = float(np.median(t_tot))
+    t_an, total = time_iterations(prob, lambda k: set_design_alpha(prob, k, base), after=record,
+                                  between=lambda k: (times.clear(), solves.clear()))
     items = {key: float(np.median([r.get(key, 0.0) for r in rows])) for key in rows[0]}
-    print(f"reverse totals, {fw.beam_layout.n_elements} elements / {fw.aero_layout.n_boxes} boxes, medians of "
-          f"{N_RUNS} optimiser iterations: {total:.3f} s = {total / np.median(t_an):.2f} analyses "
-          f"({np.median(t_an):.3f} s)")
+    elements, n_boxes = model_size(d)
+    print(f"reverse totals, {elements} elements / {n_boxes} boxes, medians of {N_RUNS} optimiser iterations: "
+          f"{total:.3f} s = {total / t_an:.2f} analyses ({t_an:.3f} s)")
     print(f"{'item':52s} {'s':>7s} {'share':>6s}")
     for key, t in sorted(items.items(), key=lambda kv: -kv[1]):
         if t >= 0.002:

@@ -15,14 +15,12 @@ ru_maxrss of the process so far (the high-water mark up to that row).
     python benchmarks/bench_trim.py [--quick] [--baseline]
     (--quick: the two 0.025 m models only)
 """
-import resource
 import sys
 
 import numpy as np
 
 import bench_totals
 from aeroelastic_components.coupled_linear_solvers import RefinedDirectSolver
-from aeroelastic_components.presets.atr72 import ELEMENT_SIZES_M
 from aeroelastic_components.static_model import FlightPoint
 from bench_totals import N_RUNS
 
@@ -48,7 +46,7 @@ def bench(element_size, boxes, baseline):
     prob, d = build(element_size, boxes, baseline)
     prob.run_model()                                            # warm-up (compiles, builds patterns)
     prob.compute_totals()
-    base = {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
+    base = bench_totals.sizing_base(prob)
     newton = prob.model._get_subsystem("model.case3.trim").nonlinear_solver
     iters, last = [], {}
 
@@ -59,26 +57,24 @@ def bench(element_size, boxes, baseline):
     lift = prob.get_val("case3.lift", units="N")[0]
     if abs(lift / prob.get_val("case3.lift_target", units="N")[0] - 1.0) > 1e-8:
         raise RuntimeError(f"trim missed its target: lift {lift} N")
-    fw = d.folding_wing()
-    return dict(elements=fw.beam_layout.n_elements, boxes=fw.aero_layout.n_boxes, analysis=t_an, rev=t_rev,
+    elements, n_boxes = bench_totals.model_size(d)
+    return dict(elements=elements, boxes=n_boxes, analysis=t_an, rev=t_rev,
                 iters=int(np.median(iters)), alpha=prob.get_val("case3.alpha")[0],
                 dcdi=last["J"]["case3.CDi", "case3.lift_target"][0, 0])
 
 
 def main(quick=False, baseline=False):
-    sizes = ELEMENT_SIZES_M[:1] if quick else ELEMENT_SIZES_M
     solvers = ("bordered", "assembled LU") if baseline else ("bordered",)
     print(f"trimmed case 3 (lift {LIFT_TARGET / 1e3:.1f} kN, half wing); medians of {N_RUNS} optimiser iterations; "
           f"the trim group's linear solver: TrimBorderedSolver ('bordered') or RefinedDirectSolver ('assembled LU')")
     print(f"{'elements':>8s} {'boxes':>6s} {'solver':>13s} {'analysis s':>10s} {'Newton it':>9s} {'rev totals s':>12s} "
           f"{'alpha deg':>9s} {'dCDi/dL_target 1/N':>18s} {'peak RSS MB':>11s}")
-    for h in sizes:
-        for boxes in ("coarse", "fine"):
-            for solver in solvers:
-                r = bench(h, boxes, solver != "bordered")
-                print(f"{r['elements']:8d} {r['boxes']:6d} {solver:>13s} {r['analysis']:10.3f} {r['iters']:9d} "
-                      f"{r['rev']:12.3f} {r['alpha']:9.4f} {r['dcdi']:18.6e} "
-                      f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0:11.0f}", flush=True)
+    for h, boxes in bench_totals.seed_models(quick):
+        for solver in solvers:
+            r = bench(h, boxes, solver != "bordered")
+            print(f"{r['elements']:8d} {r['boxes']:6d} {solver:>13s} {r['analysis']:10.3f} {r['iters']:9d} "
+                  f"{r['rev']:12.3f} {r['alpha']:9.4f} {r['dcdi']:18.6e} {bench_totals.peak_rss_mb():11.0f}",
+                  flush=True)
 
 
 if __name__ == "__main__":

@@ -112,7 +112,7 @@ def test_one_newton_step_per_design_on_the_finest_seed_model():
     prob, _ = bench_totals.build(0.005, "fine", "rev", "lbgs")
     prob.run_model()
     newton = prob.model._get_subsystem("model.case3.coupled").nonlinear_solver
-    base = {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
+    base = bench_totals.sizing_base(prob)
     iterations = []
     for k in range(4):
         bench_totals.set_design(prob, k, base)
