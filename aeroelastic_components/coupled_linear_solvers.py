@@ -10,7 +10,6 @@ import numpy as np
 import openmdao.api as om
 from scipy.sparse.linalg import LinearOperator, gmres
 
-from aeroelastic_components.loop_newton import fed_by
 
 
 class LoopBlockGS(om.LinearBlockGS):
@@ -18,9 +17,9 @@ class LoopBlockGS(om.LinearBlockGS):
 
     One sweep (OpenMDAO's LinearBlockGS iteration: every block solved with its own factorisation,
     the AIC LU and the beam's sparse LU) is an affine map z -> S(z) = T z + c of the state it
-    carries to the next sweep: the d_outputs in forward mode (the beam's displacement read by the
-    displacement transfer), the d_inputs in reverse mode (the adjoint load the transfer hands the
-    beam). Plain block Gauss-Seidel iterates z <- S(z) and contracts by the largest eigenvalue of
+    carries to the next sweep: the d_outputs in forward mode, in reverse mode the d_inputs fed back
+    by a later subsystem (the beam displacement's adjoint at the displacement transfer; the other
+    d_inputs are rewritten in every sweep before they are read: ``_carried_state``). Plain block Gauss-Seidel iterates z <- S(z) and contracts by the largest eigenvalue of
     T, ~q / q_div: 11 sweeps at the seed's case 3. Here GMRES solves (I - T) z = c, one sweep per
     Krylov vector (Saad 2003, sec. 6.5; the sweep is the preconditioner of Saad's sec. 9.3, applied
     as a fixed operator from z = 0), then one last sweep from the solution sets every block: 5-7
@@ -29,8 +28,9 @@ class LoopBlockGS(om.LinearBlockGS):
     * Stopping test. The residual of (I - T) z = c is the sweep's update S(z) - z. Its blocks
       (subsystems) differ by orders of magnitude (the load adjoint vs the beam residual scaled by
       1 / (q S)), so GMRES runs on the block-scaled system: each block divided by its norm in c
-      = S(0). It stops when the scaled residual is below rtol of its start (every block then meets
-      roughly rtol of its own size) or when ||c|| <= atol. (OpenMDAO's test, the residual relative
+      = S(0) (in reverse mode the feedback is one block). It stops when the scaled residual is
+      below rtol of its start (every block then meets roughly rtol of its own size) or when
+      ||c|| <= atol. (OpenMDAO's test, the residual relative
       to the first one, could not be met in reverse mode: the adjoint residual grows 10^3-fold in
       the first sweep and its round-off floor with it; every adjoint solve ran to maxiter.)
     * Scope. A solve for total derivatives gets the parent's matvec scope, which holds the
@@ -71,18 +71,40 @@ class LoopBlockGS(om.LinearBlockGS):
         self._adjoints = []
 
     def _carried_state(self, adjoint):
-        """Indices of the state a sweep carries and the subsystem (block) of each: fwd every
-        d_output; rev the d_inputs fed by the loop's own outputs (the external ones are zero in
-        the Krylov sweeps and set by the last sweep: 53 k of 129 k entries on the finest model)."""
+        """Indices of the state a sweep carries and the subsystem (block) of each.
+
+        fwd: every d_output. rev: the d_inputs a sweep reads before it writes them, those fed by a
+        later subsystem of the loop (the feedback: the beam's u_struct read by the displacement
+        transfer) or by the same subsystem when that is a group with an iterative linear solver.
+        The other d_inputs are set in every sweep from the carried ones (the adjoint loads and
+        circulations: 33 k of the finest model's 51 k internal entries), and the external ones are
+        zero in the Krylov sweeps and set by the last sweep; GMRES runs on the 18 k feedback entries
+        alone (tests/optimisation/test_adjoint_block_gs.py checks that the others are dead)."""
         if adjoint not in self._carried:
             system = self._system()
             vec = system._dinputs if adjoint else system._doutputs
-            internal = fed_by(system)
-            idx = np.concatenate([np.arange(start, stop) for name, start, stop in vec.ranges()
-                                  if not adjoint or internal(name)])
             block = np.zeros(len(vec), dtype=int)
             for b, sub in enumerate(system._subsystems_myproc):
                 block[(sub._dinputs if adjoint else sub._doutputs)._parent_slice] = b
+            if adjoint:
+                sources = system._problem_meta["model_ref"]()._conn_global_abs_in2out
+                position = {sub.pathname: b for b, sub in enumerate(system._subsystems_myproc)}
+                iterative = {b for b, sub in enumerate(system._subsystems_myproc)
+                             if isinstance(sub, om.Group) and not isinstance(sub.linear_solver, om.LinearRunOnce)}
+                own = system.pathname + "."
+
+                def source_position(abs_input):
+                    src = sources.get(abs_input, "")
+                    return position.get(own + src[len(own):].split(".")[0]) if src.startswith(own) else None
+
+                carried = []
+                for name, start, stop in vec.ranges():
+                    b_src, b_in = source_position(name), block[start]
+                    if b_src is not None and (b_src > b_in or (b_src == b_in and b_in in iterative)):
+                        carried.append(np.arange(start, stop))
+                idx = np.concatenate(carried) if carried else np.zeros(0, dtype=int)
+            else:
+                idx = np.arange(len(vec))
             self._carried[adjoint] = (idx, block[idx])
         return self._carried[adjoint]
 

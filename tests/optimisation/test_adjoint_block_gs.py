@@ -18,6 +18,7 @@ from openmdao.utils.assert_utils import assert_near_equal
 
 from aeroelastic_components import coupled
 from aeroelastic_components.coupled_linear_solvers import LoopBlockGS
+from aeroelastic_components.loop_newton import fed_by
 from aeroelastic_components.static_model import FlightPoint
 
 from opt_models import coarse_definition, model_problem
@@ -78,8 +79,9 @@ def test_adjoint_matches_direct_and_forward(coupling, monkeypatch):
     err_loop_fwd = _worst_block_error(J["lbgs", "fwd"], J["reference", "fwd"])
     print(f"\n{coupling}: adjoint sweeps per response {sweeps}; worst block error vs direct {err_direct:.1e}, "
           f"vs forward block GS {err_fwd:.1e}; LoopBlockGS forward vs it {err_loop_fwd:.1e}")
-    # rtol 1e-10 on the block-scaled sweep update (GMRES residual) leaves ~1e-11 of the adjoint:
-    # measured 3e-11 against the converged forward sweeps
+    # rtol 1e-10 on the sweep update of the carried feedback (GMRES residual) leaves ~1e-11..1e-10 of
+    # the adjoint: measured 1.9e-11 (linear) and 4.3e-10 (nonlinear: hinge moment w.r.t. t_skin, a
+    # block 1e-3 of the row's largest) against the converged forward sweeps
     assert err_fwd < 1e-9
     assert err_loop_fwd < 1e-9
     # the assembled LU of the badly scaled coupled Jacobian alone was the least accurate of the three
@@ -95,6 +97,40 @@ def test_adjoint_matches_direct_and_forward(coupling, monkeypatch):
     # lift = q S CL: its seed at the loop is parallel to CL's (to 8e-16 here) and takes the kept
     # adjoint, no sweep; the lift rows above are checked against the forward solves with the rest
     assert sweeps.count(0) == 1
+
+
+@pytest.mark.parametrize("coupling", ["linear", "nonlinear"])
+def test_adjoint_sweep_reads_only_the_carried_feedback(coupling, monkeypatch):
+    """Of the loop's internal d_inputs a reverse sweep reads only those LoopBlockGS carries (fed by
+    a later subsystem: the beam displacement's adjoint at the displacement transfer); the others
+    are written before they are read. With random values in them too, every vector of the sweep
+    comes out bit for bit the same as with the carried entries alone."""
+    checked = []
+    original = LoopBlockGS._solve_fixed_point
+
+    def check_first_adjoint(self, system, state, c, adjoint):
+        if adjoint and not checked:
+            internal = fed_by(system)
+            every = np.concatenate([np.arange(a, b) for name, a, b in state.ranges() if internal(name)])
+            full = np.zeros(len(state))
+            full[every] = np.random.default_rng(1).standard_normal(every.size)
+            carried_only = np.zeros(len(state))
+            carried_only[self._carried_idx] = full[self._carried_idx]
+            ends = []
+            for start in (full, carried_only):
+                state.set_val(start)
+                self._single_iteration()
+                ends.append([v.asarray(copy=True) for v in self._loop_vectors()])
+            checked.append((every.size, self._carried_idx.size,
+                            max(np.max(np.abs(a - b)) for a, b in zip(*ends))))
+        return original(self, system, state, c, adjoint)
+    monkeypatch.setattr(LoopBlockGS, "_solve_fixed_point", check_first_adjoint)
+    prob = _problem("lbgs", "rev", coupling)
+    prob.compute_totals(of=["p.hinge_moment"], wrt=["cant"])
+    (n_internal, n_carried, difference), = checked
+    n_nodes = prob.model._get_subsystem("model.p.coupled.struct").options["layout"].n_nodes
+    assert n_carried == 6 * n_nodes < n_internal
+    assert difference == 0.0
 
 
 def test_kept_adjoint_is_not_reused_after_a_new_linearisation(monkeypatch):
