@@ -133,6 +133,36 @@ def test_adjoint_sweep_reads_only_the_carried_feedback(coupling, monkeypatch):
     assert difference == 0.0
 
 
+@pytest.mark.parametrize("coupling", ["linear", "nonlinear"])
+def test_array_sweep_is_the_openmdao_sweep(coupling, monkeypatch):
+    """loop_sweep.ReverseSweep against OpenMDAO's LinearBlockGS sweep (reverse, the loop's own inputs in
+    scope) from the same random carried state and right-hand side: the carried state and every
+    d_residual agree to round-off (summation order)."""
+    compared = []
+    original = LoopBlockGS._solve_fixed_point
+
+    def compare_first_adjoint(self, system, state, c, adjoint):
+        if adjoint and not compared:
+            assert self._array_sweep, "the coupled loop of the model is not covered by ReverseSweep"
+            rng = np.random.default_rng(2)
+            z = rng.standard_normal(self._carried_idx.size)
+            saved_rhs = self._rhs_vec.copy()
+            self._rhs_vec[:] = rng.standard_normal(self._rhs_vec.size)
+            ends = []
+            for array_sweep in (False, self._array_sweep):
+                self._array_sweep = array_sweep
+                ends.append((self._sweep(state, z).copy(), system._dresiduals.asarray(copy=True)))
+            self._rhs_vec[:] = saved_rhs
+            compared.append(ends)
+        return original(self, system, state, c, adjoint)
+    monkeypatch.setattr(LoopBlockGS, "_solve_fixed_point", compare_first_adjoint)
+    prob = _problem("lbgs", "rev", coupling)
+    prob.compute_totals(of=["p.hinge_moment"], wrt=["cant"])
+    (reference, arrays), = compared
+    for a, b in zip(arrays, reference):
+        assert_near_equal(a, b, 1e-13)
+
+
 def test_kept_adjoint_is_not_reused_after_a_new_linearisation(monkeypatch):
     """CL's adjoint kept at one design must not answer lift's seed at the next one."""
     sweeps = []
