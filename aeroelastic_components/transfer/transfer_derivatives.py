@@ -64,7 +64,7 @@ class TransferDerivatives:
         for j in range(3):
             xc = x_aero0.astype(complex)
             xc[:, j] += 1j * STEP
-            gi = _imaginary_part(build_surface_blocks(xc, x_struct0, *args), aero_layout, beam_layout)
+            gi = _imaginary_part(build_surface_blocks(xc, x_struct0, *args, like=real_blocks), aero_layout, beam_layout)
             self.aero_passes.append((gi, 3 * point_of_row + j))
 
         # --- struct coordinates: colour groups of nodes per segment
@@ -107,7 +107,7 @@ class TransferDerivatives:
             for j in range(3):
                 xc = x_struct0.astype(complex)
                 xc[perturbed, j] += 1j * STEP
-                gi = _imaginary_part(build_surface_blocks(x_aero0, xc, *args), aero_layout, beam_layout)
+                gi = _imaginary_part(build_surface_blocks(x_aero0, xc, *args, like=real_blocks), aero_layout, beam_layout)
                 coord = np.where(node_of_row >= 0, 3 * node_of_row + j, -1)
                 self.struct_passes.append((gi, coord))
 

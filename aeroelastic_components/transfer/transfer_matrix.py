@@ -53,6 +53,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from aeroelastic_components.layout import AeroLayout, BeamLayout
+from aeroelastic_components.transfer.attachment_kernel import attachment_values
 
 METHODS = ("rigid_link", "beam_spline")
 
@@ -195,95 +196,31 @@ def _interval(s_p, s_nodes):
     return np.clip(i, 0, len(s_nodes) - 2)
 
 
-def rigid_link_projection(p, x_seg, frame, frame_real=None):
-    """Project aero points on the segment's polyline.
+def projection_choice(p, x_seg, frame):
+    """The element and the clamping of each aero point's projection on the segment's polyline.
 
     Parameters
     ----------
-    p : (m, 3) aero points; x_seg : (N, 3) segment nodes; frame : SegmentFrame
-    frame_real : SegmentFrame of the real parts (complex step), None if the inputs are real
-
-    Every discrete choice (the element, the clamping) is made on the REAL parts of the inputs,
-    so a complex-step evaluation follows exactly the branch of the real point (ties, e.g. a
-    point on a node, are broken the same way in every pass).
+    p : (m, 3) aero points; x_seg : (N, 3) segment nodes; frame : SegmentFrame (all real: the
+    choices of a complex-step evaluation are those of its real parts, so every pass follows the
+    branch of the real point; ties, e.g. a point on a node, are broken the same way in every pass)
 
     Returns
     -------
-    a : (m,) int, local index of the element's first node (element a -> a + 1)
-    xi : (m,) position on the element in [0, 1] (clamped)
-    d : (m, 3) rigid arm from the projection to the point, m
+    a : (m,) int, local index of the element's first node (element a -> a + 1), the one the
+        point is closest to among the elements around its station on the spline axis
+    low, high : (m,) bool, the projection clamped to the element's first / second node
     """
-    fr = frame if frame_real is None else frame_real
-    pr, xr = p.real, x_seg.real
     n_el = len(x_seg) - 1
-    i = _interval(_dot(pr - fr.x0, fr.e_s), fr.s_nodes)
+    i = _interval(_dot(p - frame.x0, frame.e_s), frame.s_nodes)
     cands = np.stack([np.clip(i - 1, 0, n_el - 1), i, np.clip(i + 1, 0, n_el - 1)], axis=1)
-    xa_r = xr[cands]
-    e_r = xr[cands + 1] - xa_r
-    xi_r = _dot(pr[:, None, :] - xa_r, e_r) / _dot(e_r, e_r)
-    low, high = xi_r < 0.0, xi_r > 1.0
-    r_r = pr[:, None, :] - (xa_r + np.clip(xi_r, 0.0, 1.0)[..., None] * e_r)
-    best = np.argmin(_dot(r_r, r_r), axis=1)
+    xa = x_seg[cands]
+    e = x_seg[cands + 1] - xa
+    xi = _dot(p[:, None, :] - xa, e) / _dot(e, e)
+    r = p[:, None, :] - (xa + np.clip(xi, 0.0, 1.0)[..., None] * e)
+    best = np.argmin(_dot(r, r), axis=1)
     rows = np.arange(len(p))
-    a, low, high = cands[rows, best], low[rows, best], high[rows, best]
-    xa = x_seg[a]
-    e = x_seg[a + 1] - xa
-    xi = _dot(p - xa, e) / _dot(e, e)
-    xi = np.where(low, 0.0, np.where(high, 1.0, xi))
-    return a, xi, p - (xa + xi[:, None] * e)
-
-
-def _skew(d):
-    """(m, 3) -> (m, 3, 3) cross-product matrices, skew(d) @ v = d x v."""
-    z = np.zeros_like(d[:, 0])
-    return np.stack([np.stack([z, -d[:, 2], d[:, 1]], -1),
-                     np.stack([d[:, 2], z, -d[:, 0]], -1),
-                     np.stack([-d[:, 1], d[:, 0], z], -1)], axis=1)
-
-
-def _rigid_link_coo(a, xi, d, proj):
-    """Local COO of the rigid-link rows: u_P = proj (t + r x d), t, r linear on the element.
-
-    proj : (3, 3) projector applied to the point's displacement (identity, or I - n n^T).
-    Returns rows (into 3 m), cols (into 6 N, local nodes), vals.
-    """
-    m = len(a)
-    arm = np.concatenate([np.broadcast_to(np.eye(3), (m, 3, 3)), -_skew(d)], axis=2)  # [I | -[d]x]
-    block = np.einsum("kl,plj->pkj", proj, arm)                                          # (m, 3, 6)
-    w = np.stack([1.0 - xi, xi], axis=1)                                                 # (m, 2)
-    vals = w[:, :, None, None] * block[:, None, :, :]                                    # (m, 2, 3, 6)
-    node = a[:, None] + np.arange(2)[None, :]                                            # (m, 2)
-    rows = np.broadcast_to(3 * np.arange(m)[:, None, None, None] + np.arange(3)[None, None, :, None],
-                           vals.shape)
-    cols = np.broadcast_to(6 * node[:, :, None, None] + np.arange(6)[None, None, None, :], vals.shape)
-    return rows.ravel(), cols.ravel(), vals.ravel()
-
-
-def _hermite_rows(s_p, s_nodes, s_p_real, s_nodes_real):
-    """Rows of the bending (Hermite, dofs [w_0, th_0, w_1, th_1, ...]) and torsion (linear)
-    interpolation at stations s_p, straight beyond the end nodes.
-
-    Returns i (m,) interval, hb (m, 4) coefficients of [w_i, th_i, w_i+1, th_i+1],
-    ht (m, 2) coefficients of [phi_i, phi_i+1]. The interval and the extrapolation are chosen
-    on the real stations s_p_real, s_nodes_real (same branch in complex step).
-    """
-    n = len(s_nodes)
-    i = _interval(s_p_real, s_nodes_real)
-    length = s_nodes[i + 1] - s_nodes[i]
-    x = (s_p - s_nodes[i]) / length
-    hb = np.stack([1 - 3 * x**2 + 2 * x**3, length * (x - 2 * x**2 + x**3),
-                   3 * x**2 - 2 * x**3, length * (x**3 - x**2)], axis=1)
-    ht = np.stack([1 - x, x], axis=1)
-    before = s_p_real < s_nodes_real[0]
-    after = s_p_real > s_nodes_real[n - 1]
-    zero = np.zeros_like(s_p)
-    one = np.ones_like(s_p)
-    # Unloaded infinite beam beyond the ends: w = w_end + th_end (s - s_end), phi = phi_end.
-    hb = np.where(before[:, None], np.stack([one, s_p - s_nodes[0], zero, zero], 1), hb)
-    hb = np.where(after[:, None], np.stack([zero, zero, one, s_p - s_nodes[n - 1]], 1), hb)
-    ht = np.where(before[:, None], np.stack([one, zero], 1), ht)
-    ht = np.where(after[:, None], np.stack([zero, one], 1), ht)
-    return i, hb, ht
+    return cands[rows, best], (xi < 0.0)[rows, best], (xi > 1.0)[rows, best]
 
 
 def _bending_stiffness(s_nodes):
@@ -338,6 +275,25 @@ def _smoothing(k, compliance):
 
 # --------------------------------------------------------------------------- per surface
 
+@dataclass(frozen=True)
+class AttachmentChoice:
+    """The discrete choices of one surface's points, made on the real coordinates (so that every
+    complex-step pass follows the branch of the real geometry), and the COO structure they fix.
+
+    a, low, high : (m,) element of the rigid link and its clamping (projection_choice)
+    i, before, after : (m,) spline interval and the points beyond the end nodes
+    rows, cols : COO of the rigid-link (or in-plane) part, then of the local spline part (if any)
+    """
+    a: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+    i: np.ndarray
+    before: np.ndarray
+    after: np.ndarray
+    rows: np.ndarray
+    cols: np.ndarray
+
+
 @dataclass
 class SurfaceAttachment:
     """What one surface's rows of G depend on (local node numbering of its segment).
@@ -345,67 +301,58 @@ class SurfaceAttachment:
     rows, cols, vals : COO of the surface block (3 m x 6 N)
     depends : (m, k) int local nodes whose coordinates each point's rows depend on, or
               None when every point depends on every node of the segment (global spline)
+    choice : the AttachmentChoice the block was built with
     """
     rows: np.ndarray
     cols: np.ndarray
     vals: np.ndarray
     depends: np.ndarray
+    choice: AttachmentChoice
 
 
-def surface_block(p, x_seg, name, method, spline_options):
+def attachment_choice(p, x_seg, name, method, spline_options):
+    """AttachmentChoice of the points p (m, 3) on the segment nodes x_seg (N, 3), from their real parts."""
+    pr, xr = p.real, x_seg.real
+    frame = segment_frame(xr, name)                      # (checks the segment)
+    a, low, high = projection_choice(pr, xr, frame)
+    s_p = _dot(pr - frame.x0, frame.e_s)
+    i = _interval(s_p, frame.s_nodes)
+    m = len(p)
+    point_row = 3 * np.arange(m)[:, None, None, None] + np.arange(3)[None, None, :, None]        # (m, 1, 3, 1)
+    rows = [np.broadcast_to(point_row, (m, 2, 3, 6)).ravel()]
+    cols = [np.broadcast_to(6 * (a[:, None, None, None] + np.arange(2)[None, :, None, None])
+                            + np.arange(6)[None, None, None, :], (m, 2, 3, 6)).ravel()]
+    if method != "rigid_link" and spline_options.local:   # out of the plane: (point, r) x (node i + k, dof)
+        rows.append(np.broadcast_to(point_row.reshape(m, 3, 1, 1), (m, 3, 2, 6)).ravel())
+        cols.append(np.broadcast_to(6 * (i[:, None, None, None] + np.arange(2)[None, None, :, None])
+                                    + np.arange(6)[None, None, None, :], (m, 3, 2, 6)).ravel())
+    return AttachmentChoice(a, low, high, i, s_p < frame.s_nodes[0], s_p > frame.s_nodes[-1],
+                            np.concatenate(rows), np.concatenate(cols))
+
+
+def surface_block(p, x_seg, name, method, spline_options, choice=None):
     """Block of G for one surface: aero points p (m, 3) on segment nodes x_seg (N, 3).
 
+    choice : the AttachmentChoice (None: made here from the real parts); the values are computed
+    by attachment_kernel.attachment_values in the coordinates' own dtype.
     Returns SurfaceAttachment (COO in local numbering: rows 3 m, cols 6 N).
     """
+    c = choice if choice is not None else attachment_choice(p, x_seg, name, method, spline_options)
+    dtype = np.result_type(p, x_seg)
+    spline = method != "rigid_link"
+    link, out, hb, ht, c_p = attachment_values(np.ascontiguousarray(p, dtype), np.ascontiguousarray(x_seg, dtype),
+                                               c.a, c.low, c.high, c.i, c.before, c.after, spline)
+    if not spline:
+        return SurfaceAttachment(c.rows, c.cols, link.ravel(), np.stack([c.a, c.a + 1], axis=1), c)
+    if spline_options.local:
+        depends = np.stack([c.a, c.a + 1, c.i, c.i + 1, np.zeros_like(c.a), np.full_like(c.a, len(x_seg) - 1)], axis=1)
+        return SurfaceAttachment(c.rows, c.cols, np.concatenate([link.ravel(), out.ravel()]), depends, c)
     frame = segment_frame(x_seg, name)
-    frame_real = segment_frame(x_seg.real, name) if np.iscomplexobj(x_seg) else frame
-    a, xi, d = rigid_link_projection(p, x_seg, frame, frame_real)
-    m, nn = len(p), len(x_seg)
-    if method == "rigid_link":
-        rows, cols, vals = _rigid_link_coo(a, xi, d, np.eye(3))
-        return SurfaceAttachment(rows, cols, vals, np.stack([a, a + 1], axis=1))
-
-    n, e_c, e_s = frame.n, frame.e_c, frame.e_s
-    # in-plane part: rigid link projected on the spline plane
-    r_in, c_in, v_in = _rigid_link_coo(a, xi, d, np.eye(3) - np.outer(n, n))
-    # out-of-plane part: the spline.
-    s_p = _dot(p - frame.x0, e_s)
-    c_p = _dot(p - frame.x0, e_c)          # chordwise arm of the point from the axis
-    i, hb, ht = _hermite_rows(s_p, frame.s_nodes, _dot(p.real - frame_real.x0, frame_real.e_s),
-                              frame_real.s_nodes)
-    # attached values at the nodes through rigid arms e_k from node k to its axis projection:
-    # w_k = n.(t_k + r_k x e_k) = n.t_k + (e_k x n).r_k, th_k = e_c.r_k, phi_k = e_s.r_k
-    arm = frame.x0 + frame.s_nodes[:, None] * e_s - x_seg
-    exn = np.cross(arm, n)
-    if spline_options.local:
-        r_out, c_out, v_out = _local_spline_coo(i, hb, ht, c_p, n, e_c, e_s, exn)
-    else:
-        r_out, c_out, v_out = _global_spline_coo(i, hb, ht, c_p, n, e_c, e_s, exn, frame.s_nodes, spline_options)
-    rows = np.concatenate([r_in, r_out])
-    cols = np.concatenate([c_in, c_out])
-    vals = np.concatenate([v_in, v_out])
-    if spline_options.local:
-        depends = np.stack([a, a + 1, i, i + 1, np.zeros_like(a), np.full_like(a, nn - 1)], axis=1)
-    else:
-        depends = None
-    return SurfaceAttachment(rows, cols, vals, depends)
-
-
-def _local_spline_coo(i, hb, ht, c_p, n, e_c, e_s, exn):
-    """COO of the out-of-plane rows n (w(s) - c phi(s)) of the spline with rigid attachments:
-    each point on the nodes i, i + 1 of its interval, written out (no sparse products):
-    translations hb_w n, rotations hb_w (e_k x n) + hb_th e_c - c ht e_s (k = i, i + 1)."""
-    m = len(i)
-    node_w, node_th = hb[:, 0::2], hb[:, 1::2]                                           # (m, 2)
-    vals = np.empty((m, 2, 6), dtype=np.result_type(hb, exn, c_p))
-    vals[:, :, :3] = node_w[:, :, None] * n
-    vals[:, :, 3:] = (node_w[:, :, None] * exn[i[:, None] + np.arange(2)] + node_th[:, :, None] * e_c
-                      - (c_p[:, None] * ht)[:, :, None] * e_s)
-    v_out = vals[:, None, :, :] * n[None, :, None, None]                                 # (m, 3, 2, 6)
-    r_out = np.broadcast_to(3 * np.arange(m)[:, None, None, None] + np.arange(3)[None, :, None, None], v_out.shape)
-    c_out = np.broadcast_to(6 * (i[:, None, None, None] + np.arange(2)[None, None, :, None])
-                            + np.arange(6)[None, None, None, :], v_out.shape)
-    return r_out.ravel(), c_out.ravel(), v_out.ravel()
+    exn = np.cross(frame.x0 + frame.s_nodes[:, None] * frame.e_s - x_seg, frame.n)
+    r_out, c_out, v_out = _global_spline_coo(c.i, hb, ht, c_p, frame.n, frame.e_c, frame.e_s, exn,
+                                             frame.s_nodes, spline_options)
+    return SurfaceAttachment(np.concatenate([c.rows, r_out]), np.concatenate([c.cols, c_out]),
+                             np.concatenate([link.ravel(), v_out]), None, c)
 
 
 def _global_spline_coo(i, hb, ht, c_p, n, e_c, e_s, exn, s_nodes, spline_options):
@@ -443,14 +390,16 @@ def _global_spline_coo(i, hb, ht, c_p, n, e_c, e_s, exn, s_nodes, spline_options
 # --------------------------------------------------------------------------- whole model
 
 def build_surface_blocks(x_aero0, x_struct0, aero_layout, beam_layout, method="rigid_link",
-                         spline_options=BeamSplineOptions()):
-    """Per-surface blocks of G (no checks); dict name -> SurfaceAttachment."""
+                         spline_options=BeamSplineOptions(), like=None):
+    """Per-surface blocks of G (no checks); dict name -> SurfaceAttachment. like: blocks of the
+    same real geometry, whose attachment choices are reused (complex-step passes)."""
     blocks = {}
     for surf in aero_layout.surfaces:
         seg = beam_layout.segment(surf.name)
         blocks[surf.name] = surface_block(x_aero0[aero_layout.point_slice(surf.name)],
                                           x_struct0[seg.first_node:seg.last_node + 1],
-                                          surf.name, method, spline_options)
+                                          surf.name, method, spline_options,
+                                          None if like is None else like[surf.name].choice)
     return blocks
 
 

@@ -1,0 +1,127 @@
+"""Compiled values of one surface's rows of G (transfer_matrix.py) for given attachments.
+
+The discrete choices (the element a point projects on, the clamping of the projection, the spline
+interval and whether the point lies beyond an end node) are made once, on the real coordinates,
+by transfer_matrix.surface_block; this kernel computes the values from the possibly complex
+coordinates (complex step in transfer_derivatives: 21 builds per geometry), one point per loop
+iteration, in scalars (no temporaries). Formulas as in transfer_matrix's module docstring:
+
+    rigid link   u_P = proj (t + r x d),  t, r linear on the element (a, a + 1), weights (1 - xi, xi)
+    local spline n (w(s) - c phi(s)),      Hermite bending and linear torsion on the interval (i, i + 1)
+"""
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def attachment_values(p, x_seg, a, low, high, i, before, after, spline):
+    """Values of the rows of G of points p on the segment's nodes x_seg.
+
+    Parameters
+    ----------
+    p : (m, 3) aero points; x_seg : (N, 3) segment nodes (float or complex, the same dtype)
+    a : (m,) int element (a, a + 1) of the rigid link; low, high : (m,) bool projection clamped
+        to xi = 0 / xi = 1
+    i : (m,) int spline interval (i, i + 1); before, after : (m,) bool station before the first /
+        after the last node (the unloaded straight ends)
+    spline : the beam spline (in-plane part projected by I - n n^T); else the rigid link alone
+
+    Returns
+    -------
+    link : (m, 36) rigid-link values, order (node k of the element, row r, dof), times proj
+    out_of_plane : (m, 36) spline values n_r (w - c phi) per (row r, node k of the interval, dof)
+                   (zeros without spline)
+    hb : (m, 4) Hermite coefficients of [w_i, th_i, w_i+1, th_i+1]; ht : (m, 2) of [phi_i, phi_i+1]
+    c_p : (m,) chordwise arm of the point from the spline axis
+    """
+    m, nn = p.shape[0], x_seg.shape[0]
+    dt = x_seg.dtype
+    # spline frame (transfer_matrix.segment_frame): axis first -> last node, chordwise x-ward, normal
+    x0 = x_seg[0].copy()
+    e_s = x_seg[nn - 1] - x0
+    e_s = e_s / np.sqrt(e_s[0] * e_s[0] + e_s[1] * e_s[1] + e_s[2] * e_s[2])
+    e_c = -e_s[0] * e_s
+    e_c[0] += 1.0
+    e_c = e_c / np.sqrt(e_c[0] * e_c[0] + e_c[1] * e_c[1] + e_c[2] * e_c[2])
+    n0 = e_c[1] * e_s[2] - e_c[2] * e_s[1]
+    n1 = e_c[2] * e_s[0] - e_c[0] * e_s[2]
+    n2 = e_c[0] * e_s[1] - e_c[1] * e_s[0]
+    s_nodes = np.empty(nn, dtype=dt)
+    exn = np.empty((nn, 3), dtype=dt)          # (arm to the axis) x n per node
+    for k in range(nn):
+        s = (x_seg[k, 0] - x0[0]) * e_s[0] + (x_seg[k, 1] - x0[1]) * e_s[1] + (x_seg[k, 2] - x0[2]) * e_s[2]
+        s_nodes[k] = s
+        r0 = x0[0] + s * e_s[0] - x_seg[k, 0]
+        r1 = x0[1] + s * e_s[1] - x_seg[k, 1]
+        r2 = x0[2] + s * e_s[2] - x_seg[k, 2]
+        exn[k, 0] = r1 * n2 - r2 * n1
+        exn[k, 1] = r2 * n0 - r0 * n2
+        exn[k, 2] = r0 * n1 - r1 * n0
+    proj = np.zeros((3, 3), dtype=dt)
+    nv = (n0, n1, n2)
+    for r in range(3):
+        proj[r, r] = 1.0
+        if spline:
+            for c in range(3):
+                proj[r, c] -= nv[r] * nv[c]
+    link = np.zeros((m, 36), dtype=dt)
+    out = np.zeros((m, 36), dtype=dt)
+    hb = np.zeros((m, 4), dtype=dt)
+    ht = np.zeros((m, 2), dtype=dt)
+    c_p = np.zeros(m, dtype=dt)
+    six = np.empty(6, dtype=dt)
+    for q in range(m):
+        px, py, pz = p[q, 0], p[q, 1], p[q, 2]
+        # rigid link on element (a, a + 1): arm [I | -[d]x], d = P - Q
+        ka = a[q]
+        ax, ay, az = x_seg[ka, 0], x_seg[ka, 1], x_seg[ka, 2]
+        ex, ey, ez = x_seg[ka + 1, 0] - ax, x_seg[ka + 1, 1] - ay, x_seg[ka + 1, 2] - az
+        xi = ((px - ax) * ex + (py - ay) * ey + (pz - az) * ez) / (ex * ex + ey * ey + ez * ez)
+        if low[q]:
+            xi = 0.0 * xi
+        elif high[q]:
+            xi = 0.0 * xi + 1.0
+        dx, dy, dz = px - (ax + xi * ex), py - (ay + xi * ey), pz - (az + xi * ez)
+        for r in range(3):
+            # row r of proj [I | -[d]x] = [proj_r | -(proj_r [d]x)]
+            p0, p1, p2 = proj[r, 0], proj[r, 1], proj[r, 2]
+            six[0], six[1], six[2] = p0, p1, p2
+            six[3] = -p1 * dz + p2 * dy
+            six[4] = p0 * dz - p2 * dx
+            six[5] = -p0 * dy + p1 * dx
+            for dof in range(6):
+                link[q, r * 6 + dof] = (1.0 - xi) * six[dof]
+                link[q, 18 + r * 6 + dof] = xi * six[dof]
+        # spline: Hermite bending, linear torsion on the interval (i, i + 1), straight beyond the ends
+        rx, ry, rz = px - x0[0], py - x0[1], pz - x0[2]
+        s_p = rx * e_s[0] + ry * e_s[1] + rz * e_s[2]
+        c_q = rx * e_c[0] + ry * e_c[1] + rz * e_c[2]
+        c_p[q] = c_q
+        ii = i[q]
+        if before[q]:
+            hb[q, 0], hb[q, 1] = 1.0, s_p - s_nodes[0]
+            ht[q, 0] = 1.0
+        elif after[q]:
+            hb[q, 2], hb[q, 3] = 1.0, s_p - s_nodes[nn - 1]
+            ht[q, 1] = 1.0
+        else:
+            length = s_nodes[ii + 1] - s_nodes[ii]
+            x = (s_p - s_nodes[ii]) / length
+            hb[q, 0] = 1 - 3 * x ** 2 + 2 * x ** 3
+            hb[q, 1] = length * (x - 2 * x ** 2 + x ** 3)
+            hb[q, 2] = 3 * x ** 2 - 2 * x ** 3
+            hb[q, 3] = length * (x ** 3 - x ** 2)
+            ht[q, 0], ht[q, 1] = 1 - x, x
+        if not spline:
+            continue
+        for k in range(2):
+            node = ii + k
+            # translations hb_w n, rotations hb_w (e_k x n) + hb_th e_c - c ht e_s
+            w, th, tw = hb[q, 2 * k], hb[q, 2 * k + 1], c_q * ht[q, k]
+            six[0], six[1], six[2] = w * n0, w * n1, w * n2
+            for c in range(3):
+                six[3 + c] = w * exn[node, c] + th * e_c[c] - tw * e_s[c]
+            for r in range(3):
+                for dof in range(6):
+                    out[q, r * 12 + k * 6 + dof] = six[dof] * nv[r]
+    return link, out, hb, ht, c_p
