@@ -89,11 +89,13 @@ def test_adjoint_matches_direct_and_forward(coupling, monkeypatch):
     # difference quotient of CL(alpha) sided with block GS: 2.7e-10 vs the LU's 4.6e-8); with one
     # step of iterative refinement (RefinedDirectSolver) it agrees to 4e-11 / 2e-11
     assert err_direct < 1e-9
-    # one adjoint solve per response entry of the loop (10 entries: structural_mass does not reach it), each in
-    # 7-9 sweeps (GMRES on the sweep map; plain sweeps contract by ~q / q_div = 0.1 and take the
-    # ~log(1e-10)/log(0.1) = 10 the rate allows): not run to maxiter (200) as before
+    # one adjoint solve per response entry of the loop (10 entries: structural_mass does not reach it), the
+    # first in 7 sweeps (GMRES on the sweep map; plain sweeps contract by ~q / q_div = 0.1 and take the
+    # ~log(1e-10)/log(0.1) = 10 the rate allows), the later ones in fewer: they start from the Krylov
+    # vectors of the earlier ones (recycled_vectors; measured 4-6 sweeps)
     assert len(sweeps) == 10
     assert max(sweeps) <= 20
+    assert max(sweeps[1:]) < sweeps[0]
     # lift = q S CL: its seed at the loop is parallel to CL's (to 8e-16 here) and takes the kept
     # adjoint, no sweep; the lift rows above are checked against the forward solves with the rest
     assert sweeps.count(0) == 1
