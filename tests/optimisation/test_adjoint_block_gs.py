@@ -166,7 +166,9 @@ def test_array_sweep_is_the_openmdao_sweep(coupling, monkeypatch):
 
 
 def test_kept_adjoint_is_not_reused_after_a_new_linearisation(monkeypatch):
-    """CL's adjoint kept at one design must not answer lift's seed at the next one."""
+    """CL's adjoint kept at one design must not answer lift's seed at the next one, nor may its
+    recycled Krylov vectors (A U = C of the old operator) deflate the new solve: without the clearing
+    of either at a linearisation this test fails."""
     sweeps = []
     solve = LoopBlockGS._solve
 
