@@ -38,6 +38,9 @@ from scipy.sparse.csgraph import connected_components
 from .beam_element import ElementSet, element_dofs, end_transfer
 from .section import validate_section
 
+# the last geometry's complex-step ElementSets (BeamModel._perturbed_sets)
+_PERTURBED_SETS = {}
+
 
 def _skew(h):
     """[h]x such that [h]x w = h x w."""
@@ -449,13 +452,26 @@ class BeamModel:
         """
         x = np.asarray(x_struct0, dtype=float).reshape(-1, 3)
         props = section.as_dict() if hasattr(section, "as_dict") else section
-        els = self.elements
-        xA, xB = x[els[:, 0]].astype(complex), x[els[:, 1]].astype(complex)
-        cols = []
-        for end in (0, 1):
-            for c in range(3):
-                pA, pB = xA.copy(), xB.copy()
-                (pA if end == 0 else pB)[:, c] += 1j * step
-                es = ElementSet(pA, pB, self.orientation, self.material.E, self.material.G, props, check=False)
-                cols.append(np.imag(fn(es)) / step)
-        return np.stack(cols, axis=-1)
+        return np.stack([np.imag(fn(es)) / step for es in self._perturbed_sets(x, props, step)], axis=-1)
+
+    def _perturbed_sets(self, x, props, step):
+        """The six complex-step ElementSets of element_cs_dx (end A x, y, z, then end B), the last
+        geometry's kept for every BeamModel of the same beam: the beam solver and the internal
+        loads linearise at the same nodes and sections (0.03 s of the finest seed model's 0.06 s
+        internal-loads partials; 6 sets of 3011 elements, ~40 MB)."""
+        key = (self.elements.tobytes(), self.orientation.tobytes(), float(self.material.E),
+               float(self.material.G), x.tobytes(), step,
+               tuple((k, str(np.asarray(props[k]).dtype), np.asarray(props[k]).tobytes()) for k in sorted(props)))
+        if _PERTURBED_SETS.get("key") != key:
+            els = self.elements
+            xA, xB = x[els[:, 0]].astype(complex), x[els[:, 1]].astype(complex)
+            sets = []
+            for end in (0, 1):
+                for c in range(3):
+                    pA, pB = xA.copy(), xB.copy()
+                    (pA if end == 0 else pB)[:, c] += 1j * step
+                    sets.append(ElementSet(pA, pB, self.orientation, self.material.E, self.material.G, props,
+                                           check=False))
+            _PERTURBED_SETS.clear()
+            _PERTURBED_SETS.update(key=key, sets=sets)
+        return _PERTURBED_SETS["sets"]
