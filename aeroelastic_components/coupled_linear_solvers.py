@@ -43,10 +43,11 @@ class LoopBlockGS(om.LinearBlockGS):
       converged adjoint (the last sweep runs with it). The Krylov sweeps, T v, run with the
       loop's own inputs only and a zero right-hand side.
 
-    * Array sweeps. Inside an adjoint solve the sweeps before the last one run as array operations
-      on the loop's vectors (loop_sweep.ReverseSweep: the components' own solves, the transfers
-      and the partials' products without OpenMDAO's per-call machinery; 4.2 -> 2.7 ms per sweep on
-      the finest seed model), where the loop allows (``array_sweeps``).
+    * Array sweeps. The sweeps of an adjoint solve run as array operations on the loop's vectors
+      (loop_sweep.ReverseSweep: the components' own solves, the transfers and the partials'
+      products without OpenMDAO's per-call machinery; 4.2 -> 2.7 ms per sweep on the finest seed
+      model; the last sweep also forms the products with the external inputs' partials in the
+      parent's scope), where the loop allows (``array_sweeps``).
 
     * Recycling. An adjoint solve starts from, and keeps its Krylov vectors orthogonal to, the
       directions of the earlier adjoint solves of the same linearisation (GCRO: ``_gmres_cycle``,
@@ -144,7 +145,11 @@ class LoopBlockGS(om.LinearBlockGS):
         if done:
             # from the converged state, with the right-hand side and the parent's scope (in
             # reverse mode this forms the external products)
-            self._single_iteration()
+            if self._mode == "rev" and self._array_sweep:
+                state = self._system()._dinputs
+                self._array_sweep.last(state.asarray()[self._carried_idx], self._rhs_vec, self._scope_in)
+            else:
+                self._single_iteration()
             self._iter_count += 1
             if self._mode == "rev" and self.options["kept_adjoints"]:
                 self._keep_adjoint()

@@ -117,22 +117,23 @@ class ReverseSweep:
             gather = [(slice(*out_range[o]), consumers.get(o, [])) for o in comp._var_abs2meta["output"]]
             products = []
             for (of, wrt), subjac in comp._get_jacobian()._subjacs.items():
-                src = sources.get(wrt, "")
-                if wrt not in in_range or not src.startswith(own):
-                    continue                   # outputs (dead in the sweep) and external inputs (out of scope)
+                if wrt not in in_range:
+                    continue                   # partials w.r.t. outputs: dead in the sweep
                 rows, cols = out_range[of], in_range[wrt]
                 # (OpenMDAO applies the partials to the physical d_residuals: to_phys)
                 mat_t = _transposed(subjac, rows[1] - rows[0], cols[1] - cols[0],
                                     None if to_phys is None else to_phys[of])
                 if mat_t is None:
                     return None
-                products.append((slice(*cols), slice(*rows), mat_t))
+                # external inputs (None: the loop's own) enter the last sweep only, if in its scope
+                external = None if sources.get(wrt, "").startswith(own) else wrt
+                products.append((slice(*cols), slice(*rows), mat_t, external))
             steps.append((comp, gather, products))
         return cls(system, steps, carried, len(system._dinputs))
 
-    def __call__(self, z, rhs):
-        """The carried d_inputs after a sweep from z with the right-hand side rhs (the loop's
-        d_outputs layout; zero in the Krylov sweeps)."""
+    def _run(self, z, rhs, scope_in):
+        """The sweep; returns its d_inputs (the external ones: the products in scope_in, a set of
+        absolute names or None for all; () for none)."""
         d_out = self.system._doutputs.asarray()
         d_res = self.system._dresiduals.asarray()
         d_in = np.zeros(self.n_inputs)
@@ -143,8 +144,25 @@ class ReverseSweep:
                 for s in fed:
                     d_out[out] -= d_in[s]
             comp._solve_linear("rev")
-            for cols, _, _ in products:
-                d_in[cols] = 0.0
-            for cols, rows, mat_t in products:    # rev product: d_inputs += (dR/dx)^T d_res
-                d_in[cols] += mat_t @ d_res[rows]
-        return d_in[self.carried]
+            for cols, _, _, external in products:
+                if external is None:
+                    d_in[cols] = 0.0
+            for cols, rows, mat_t, external in products:    # rev product: d_inputs += (dR/dx)^T d_res
+                if external is None or scope_in is None or external in scope_in:
+                    d_in[cols] += mat_t @ d_res[rows]
+        return d_in
+
+    def __call__(self, z, rhs):
+        """The carried d_inputs after a sweep from z with the right-hand side rhs (the loop's
+        d_outputs layout; zero in the Krylov sweeps), the loop's own inputs in scope."""
+        return self._run(z, rhs, ())[self.carried]
+
+    def last(self, z, rhs, scope_in):
+        """The last sweep of a solve, from the converged z: as __call__, and the loop's d_inputs
+        set as OpenMDAO's sweep with the parent's matvec scope scope_in sets them (the products
+        with the external inputs' partials that scope holds: None for all, undefined or empty
+        for none)."""
+        if scope_in is not None and not isinstance(scope_in, (set, frozenset)):
+            scope_in = ()
+        self.system._dinputs.set_val(self._run(z, rhs, scope_in))
+

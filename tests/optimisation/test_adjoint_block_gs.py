@@ -19,6 +19,7 @@ from openmdao.utils.assert_utils import assert_near_equal
 from aeroelastic_components import coupled
 from aeroelastic_components.coupled_linear_solvers import LoopBlockGS
 from aeroelastic_components.loop_newton import fed_by
+from aeroelastic_components.loop_sweep import ReverseSweep
 from aeroelastic_components.static_model import FlightPoint
 
 from opt_models import coarse_definition, model_problem
@@ -137,9 +138,10 @@ def test_adjoint_sweep_reads_only_the_carried_feedback(coupling, monkeypatch):
 
 @pytest.mark.parametrize("coupling", ["linear", "nonlinear"])
 def test_array_sweep_is_the_openmdao_sweep(coupling, monkeypatch):
-    """loop_sweep.ReverseSweep against OpenMDAO's LinearBlockGS sweep (reverse, the loop's own inputs in
-    scope) from the same random carried state and right-hand side: the carried state and every
-    d_residual agree to round-off (summation order)."""
+    """loop_sweep.ReverseSweep against OpenMDAO's LinearBlockGS sweep: a Krylov sweep (reverse, the
+    loop's own inputs in scope) from the same random carried state and right-hand side (the carried
+    state and every d_residual), and the last sweep of each solve (every d_input, with the parent's
+    scope): equal to round-off (summation order)."""
     compared = []
     original = LoopBlockGS._solve_fixed_point
 
@@ -157,12 +159,30 @@ def test_array_sweep_is_the_openmdao_sweep(coupling, monkeypatch):
             self._rhs_vec[:] = saved_rhs
             compared.append(ends)
         return original(self, system, state, c, adjoint)
+    lasts = []
+    original_last = ReverseSweep.last
+
+    def compare_last(sweep, z, rhs, scope_in):
+        # OpenMDAO's last sweep from the same state, with the solve's right-hand side and scope
+        solver = sweep.system.linear_solver
+        solver._set_carried(sweep.system._dinputs, z)
+        solver._single_iteration()
+        reference = sweep.system._dinputs.asarray(copy=True)
+        original_last(sweep, z, rhs, scope_in)
+        lasts.append((reference, sweep.system._dinputs.asarray(copy=True)))
     monkeypatch.setattr(LoopBlockGS, "_solve_fixed_point", compare_first_adjoint)
+    monkeypatch.setattr(ReverseSweep, "last", compare_last)
     prob = _problem("lbgs", "rev", coupling)
-    prob.compute_totals(of=["p.hinge_moment"], wrt=["cant"])
+    prob.compute_totals(of=["p.hinge_moment", "p.failure"], wrt=list(DESIGN))
     (reference, arrays), = compared
     for a, b in zip(arrays, reference):
         assert_near_equal(a, b, 1e-13)
+    # the last sweep: every d_input, the external ones (the products with x_aero0, x_struct0, the
+    # section properties, alpha, mach) included, as OpenMDAO sets them
+    assert len(lasts) == 2
+    for reference, arrays in lasts:
+        assert np.count_nonzero(reference) > 0
+        assert_near_equal(arrays, reference, 1e-13)
 
 
 def test_kept_adjoint_is_not_reused_after_a_new_linearisation(monkeypatch):
