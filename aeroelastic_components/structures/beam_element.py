@@ -222,7 +222,7 @@ class ElementSet:
 
     def end_loads_B(self, ue):
         """F_B = K_BB B u_e (n, 6) for element dof vectors ue (n, 12)."""
-        return np.einsum("nij,nj->ni", self.Kbb, np.einsum("nij,nj->ni", self.B, ue))
+        return matvec(self.Kbb, matvec(self.B, ue))
 
     def dFB_dprops(self, FB):
         """d F_B / d prop_e (7, n, 6) at fixed u: -K_BB (df/dp) F_B."""
@@ -230,8 +230,19 @@ class ElementSet:
         out = np.empty((7,) + FB.shape, dtype=np.result_type(FB, dc))
         for p in range(7):
             df = flexibility_matrix(self.L, dc[p])
-            out[p] = -np.einsum("nij,nj->ni", self.Kbb, np.einsum("nij,nj->ni", df, FB))
+            out[p] = -matvec(self.Kbb, matvec(df, FB))
         return out
+
+
+def matvec(m, v):
+    """Batched m_n v_n: (n, i, j) x (n, j) -> (n, i) ("nij,nj->ni"; matmul is 3x faster than
+    einsum on the complex-step element sets)."""
+    return np.matmul(m, v[..., None])[..., 0]
+
+
+def rmatvec(m, v):
+    """Batched m_n^T v_n: (n, j, i) x (n, j) -> (n, i) ("nji,nj->ni")."""
+    return np.matmul(v[..., None, :], m)[..., 0, :]
 
 
 def element_dofs(elements):

@@ -35,7 +35,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import connected_components
 
-from .beam_element import ElementSet, element_dofs, end_transfer
+from .beam_element import ElementSet, element_dofs, end_transfer, matvec, rmatvec
 from .section import validate_section
 
 # the last geometry's complex-step ElementSets (BeamModel._perturbed_sets)
@@ -404,7 +404,7 @@ class BeamModel:
         (so N > 0 is tension, and for a cantilever root A the end-A moments are the root moments).
         """
         FB = es.end_loads_B(self.element_u(u_struct))
-        return np.einsum("nij,nj->ni", end_transfer(es.L), FB).reshape(-1, 2, 6)
+        return matvec(end_transfer(es.L), FB).reshape(-1, 2, 6)
 
     def node_element_forces(self, es, u_struct, node):
         """Sum over the elements at ``node`` of K_e u_e at that node (6,), global axes: N and N*m."""
@@ -436,8 +436,7 @@ class BeamModel:
     # ---- derivative helpers (element level) -----------------------------------------------------
     def element_forces(self, es, u_struct):
         """Global element nodal forces K_e u_e (n_elem, 12)."""
-        FB = es.end_loads_B(self.element_u(u_struct))
-        return np.einsum("nji,nj->ni", es.B, FB)
+        return rmatvec(es.B, es.end_loads_B(self.element_u(u_struct)))
 
     def element_forces_dprops(self, es, u_struct):
         """d(K_e u_e)/d prop_e (7, n_elem, 12) at fixed u, props in PROP_ORDER (analytic: -B^T K df K B u)."""

@@ -4,7 +4,7 @@ import openmdao.api as om
 
 from aeroelastic_components.csr_partial import CsrPartial
 from ..layout import BeamLayout
-from .beam_element import PROP_ORDER
+from .beam_element import PROP_ORDER, rmatvec
 from .beam_model import BeamModel, SparsePattern
 from .material import AL2024, Material
 
@@ -148,8 +148,8 @@ class BeamSolver(om.ImplicitComponent):
             return
         if "x_struct0" not in frozen:
             ue = m.element_u(u)
-            dFx = m.element_cs_dx(inputs["x_struct0"], props, lambda e: np.einsum(
-                "nji,nj->ni", e.B, e.end_loads_B(ue)))                       # (ne, 12, 6)
+            dFx = m.element_cs_dx(inputs["x_struct0"], props,
+                                  lambda e: rmatvec(e.B, e.end_loads_B(ue)))       # (ne, 12, 6)
             partials["u_struct", "x_struct0"] = self._csr_x.matrix(self._pat_x.values(dFx, w))
         if m.hinge is not None and "hinge_axis" not in frozen:
             partials["u_struct", "hinge_axis"] = m.residual_dh(u, inputs["f_struct"], es, h_in).ravel()

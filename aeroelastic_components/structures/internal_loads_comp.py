@@ -3,7 +3,7 @@ import numpy as np
 import openmdao.api as om
 
 from ..layout import BeamLayout
-from .beam_element import PROP_ORDER, end_transfer
+from .beam_element import PROP_ORDER, end_transfer, matvec, rmatvec
 from .beam_model import BeamModel, SparsePattern
 from .beam_solver_comp import PROP_DESC, PROP_UNITS
 from .material import AL2024, Material
@@ -149,8 +149,7 @@ class BeamInternalLoads(om.ExplicitComponent):
             partials["element_loads", key] = dL[p].ravel()
         def loads_and_forces(e):                                   # one complex-step pass for both
             FBc = e.end_loads_B(ue)
-            return np.concatenate([np.einsum("nij,nj->ni", end_transfer(e.L), FBc),
-                                   np.einsum("nji,nj->ni", e.B, FBc)], axis=1)
+            return np.concatenate([matvec(end_transfer(e.L), FBc), rmatvec(e.B, FBc)], axis=1)
         both = m.element_cs_dx(inputs["x_struct0"], props, loads_and_forces)   # (ne, 24, 6)
         dLx, Fx = both[:, :12], both[:, 12:]
         partials["element_loads", "x_struct0"] = np.ascontiguousarray(dLx).ravel()
