@@ -147,7 +147,15 @@ class TransferDerivatives:
             e = coord[c.row]
             keep = e >= 0
             r, k, v, e = c.row[keep], c.col[keep], c.data[keep], e[keep]
-            pos = position(r, e) if of == "u_aero" else position(k, e)
+            if of == "u_aero":
+                # the entry's place depends on its row alone (row, the row's coordinate): one
+                # lookup per row of G, not per entry
+                row_pos = np.full(self.n_rows, -1)
+                hit = np.flatnonzero(coord >= 0)
+                row_pos[hit] = position(hit, coord[hit])
+                pos = row_pos[r]
+            else:
+                pos = position(k, e)
             if np.any(pos < 0):
                 raise RuntimeError(f"d{of}/d{wrt}: the aero points now attach to beam nodes outside the "
                                    f"sparsity declared at setup (the coordinates moved too far from "
