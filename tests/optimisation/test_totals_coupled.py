@@ -72,7 +72,7 @@ def _check(coupling, transfer, cant, functionals, design, **model_kw):
              "p.mach": POINT.mach, "t_skin": float(np.mean(prob.get_val("t_skin"))),
              "t_spar": float(np.mean(prob.get_val("t_spar")))}
     study, steps = central_difference_study(prob, functionals, design, x_ref,
-                                            steps=(1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5))
+                                            steps=(3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5))
     print(f"\n{coupling} / {transfer} / cant {cant} {model_kw or ''}: error of J_fwd per relative step, "
           f"and of fwd & rev vs the plateau")
     worst = compare_totals(J["fwd"], J["rev"], study, steps, rtol=1e-5, atol_rel=1e-5)

@@ -4,9 +4,14 @@ The reference is a plain central difference, f'(x) ~ (f(x + h) - f(x - h)) / 2h,
 full coupled analysis (``run_model``) at each perturbed point. Its error is truncation
 (f''' h^2 / 6) plus round-off (~ eps_solve |f| / h, where eps_solve ~ the coupled solver's relative
 tolerance), so no single h fits every design variable. The step study evaluates every column at
-several relative steps h = s * x_ref and takes, entry by entry, the estimate at the interior step
-whose estimate changes least towards both neighbouring steps (the middle of the flattest stretch of
-the step study, its plateau) - a choice made without looking at the analytic derivative.
+several relative steps h = s * x_ref, removes the h^2 truncation term from each pair of consecutive
+steps (Richardson extrapolation, h_k^2 D(h_k+1) - h_k+1^2 D(h_k) over h_k^2 - h_k+1^2: the round-off
+of the smaller step times ~1.1 remains) and takes, entry by entry, the extrapolated estimate whose
+value changes least towards both neighbouring ones (the middle of the flattest stretch of the step
+study, its plateau) - a choice made without looking at the analytic derivative. (Without the
+extrapolation the plateau of d hinge moment / d tip skin thickness at cant 90, nonlinear coupling,
+sat at h = 1e-3 with 1.6e-5 of round-off; a fit D(h) = J + c2 h^2 + c4 h^4 over six steps from 2e-3
+to 2e-2 puts the derivative 5e-6 from the analytic one, and so does the extrapolated plateau.)
 """
 import numpy as np
 from openmdao.utils.assert_utils import assert_check_totals
@@ -48,6 +53,13 @@ def central_difference_study(prob, of, wrt, x_ref, steps=RELATIVE_STEPS):
     return out, steps
 
 
+def richardson(study, steps):
+    """(n_steps - 1, ...) estimates free of the h^2 term, one per pair of consecutive steps."""
+    h = np.asarray(steps, dtype=float).reshape((-1,) + (1,) * (study.ndim - 1))
+    h1, h2 = h[:-1] ** 2, h[1:] ** 2
+    return (h1 * study[1:] - h2 * study[:-1]) / (h1 - h2)
+
+
 def plateau_estimate(study):
     """Entry by entry, the estimate at the interior step k minimising max(|e_k - e_k-1|, |e_k+1 - e_k|).
 
@@ -77,7 +89,8 @@ def analytic_totals(prob, of, wrt):
 
 
 def compare_totals(J_fwd, J_rev, study, steps, rtol=1e-5, atol_rel=1e-5, out=print):
-    """Assert analytic fwd and rev totals equal the plateau central difference (``assert_check_totals``).
+    """Assert analytic fwd and rev totals equal the plateau of the extrapolated central differences
+    (``assert_check_totals``).
 
     Per (of, wrt) block: |J - J_fd| <= atol + rtol |J_fd| entrywise with atol = atol_rel * max|J_fd|
     of the block (so an entry that is zero in the physics is held to the block's scale, not to an
@@ -89,7 +102,8 @@ def compare_totals(J_fwd, J_rev, study, steps, rtol=1e-5, atol_rel=1e-5, out=pri
         + " ".join(f"{'err@' + format(s, '.0e'):>10s}" for s in steps) + f" {'plateau':>10s} {'fwd-rev':>9s}")
     for key, Jfd_steps in study.items():
         Jf, Jr = J_fwd[key], J_rev[key]
-        best, k = plateau_estimate(Jfd_steps)
+        best, k = plateau_estimate(richardson(Jfd_steps, steps))
+        k = k + 1                                       # (label an extrapolation by its smaller step)
         scale = np.max(np.abs(best))
         denom = scale if scale > 0 else 1.0
         errs = [np.max(np.abs(Jf - Jfd_steps[i])) / denom for i in range(len(steps))]
