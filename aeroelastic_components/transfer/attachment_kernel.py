@@ -2,7 +2,7 @@
 
 The discrete choices (the element a point projects on, the clamping of the projection, the spline
 interval and whether the point lies beyond an end node) are made once, on the real coordinates,
-by transfer_matrix.surface_block; this kernel computes the values from the possibly complex
+by transfer_matrix.attachment_choice; this kernel computes the values from the possibly complex
 coordinates (complex step in transfer_derivatives: 21 builds per geometry), one point per loop
 iteration, in scalars (no temporaries). Formulas as in transfer_matrix's module docstring:
 
@@ -14,12 +14,15 @@ from numba import njit
 
 
 @njit(cache=True)
-def attachment_values(p, x_seg, a, low, high, i, before, after, spline):
+def attachment_values(p, x_seg, x0, e_s, e_c, nrm, s_nodes, exn, a, low, high, i, before, after, spline):
     """Values of the rows of G of points p on the segment's nodes x_seg.
 
     Parameters
     ----------
     p : (m, 3) aero points; x_seg : (N, 3) segment nodes (float or complex, the same dtype)
+    x0, e_s, e_c, nrm : (3,) the segment's spline frame, s_nodes (N,) the node stations on its axis
+        and exn (N, 3) the arms from the nodes to the axis crossed with nrm
+        (transfer_matrix.segment_frame, axis_arms_x_normal), in the same dtype
     a : (m,) int element (a, a + 1) of the rigid link; low, high : (m,) bool projection clamped
         to xi = 0 / xi = 1
     i : (m,) int spline interval (i, i + 1); before, after : (m,) bool station before the first /
@@ -36,27 +39,7 @@ def attachment_values(p, x_seg, a, low, high, i, before, after, spline):
     """
     m, nn = p.shape[0], x_seg.shape[0]
     dt = x_seg.dtype
-    # spline frame (transfer_matrix.segment_frame): axis first -> last node, chordwise x-ward, normal
-    x0 = x_seg[0].copy()
-    e_s = x_seg[nn - 1] - x0
-    e_s = e_s / np.sqrt(e_s[0] * e_s[0] + e_s[1] * e_s[1] + e_s[2] * e_s[2])
-    e_c = -e_s[0] * e_s
-    e_c[0] += 1.0
-    e_c = e_c / np.sqrt(e_c[0] * e_c[0] + e_c[1] * e_c[1] + e_c[2] * e_c[2])
-    n0 = e_c[1] * e_s[2] - e_c[2] * e_s[1]
-    n1 = e_c[2] * e_s[0] - e_c[0] * e_s[2]
-    n2 = e_c[0] * e_s[1] - e_c[1] * e_s[0]
-    s_nodes = np.empty(nn, dtype=dt)
-    exn = np.empty((nn, 3), dtype=dt)          # (arm to the axis) x n per node
-    for k in range(nn):
-        s = (x_seg[k, 0] - x0[0]) * e_s[0] + (x_seg[k, 1] - x0[1]) * e_s[1] + (x_seg[k, 2] - x0[2]) * e_s[2]
-        s_nodes[k] = s
-        r0 = x0[0] + s * e_s[0] - x_seg[k, 0]
-        r1 = x0[1] + s * e_s[1] - x_seg[k, 1]
-        r2 = x0[2] + s * e_s[2] - x_seg[k, 2]
-        exn[k, 0] = r1 * n2 - r2 * n1
-        exn[k, 1] = r2 * n0 - r0 * n2
-        exn[k, 2] = r0 * n1 - r1 * n0
+    n0, n1, n2 = nrm[0], nrm[1], nrm[2]
     proj = np.zeros((3, 3), dtype=dt)
     nv = (n0, n1, n2)
     for r in range(3):

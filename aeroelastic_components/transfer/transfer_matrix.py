@@ -190,6 +190,12 @@ def segment_frame(x_seg, name):
     return SegmentFrame(x0, e_s, e_c, n, s_nodes)
 
 
+def axis_arms_x_normal(frame, x_seg):
+    """(N, 3) e_k x n: the rigid arms from the nodes x_seg to their projections on the spline axis,
+    crossed with the spline normal (w_k = n.t_k + (e_k x n).r_k)."""
+    return np.cross(frame.x0 + frame.s_nodes[:, None] * frame.e_s - x_seg, frame.n)
+
+
 def _interval(s_p, s_nodes):
     """Index i of the interval [s_i, s_{i+1}] holding station s_p (clamped to the ends)."""
     i = np.searchsorted(s_nodes.real, s_p.real, side="right") - 1
@@ -340,15 +346,17 @@ def surface_block(p, x_seg, name, method, spline_options, choice=None):
     c = choice if choice is not None else attachment_choice(p, x_seg, name, method, spline_options)
     dtype = np.result_type(p, x_seg)
     spline = method != "rigid_link"
-    link, out, hb, ht, c_p = attachment_values(np.ascontiguousarray(p, dtype), np.ascontiguousarray(x_seg, dtype),
+    x_seg = np.ascontiguousarray(x_seg, dtype)
+    frame = segment_frame(x_seg, name)
+    exn = axis_arms_x_normal(frame, x_seg)
+    link, out, hb, ht, c_p = attachment_values(np.ascontiguousarray(p, dtype), x_seg, frame.x0, frame.e_s,
+                                               frame.e_c, frame.n, frame.s_nodes, exn,
                                                c.a, c.low, c.high, c.i, c.before, c.after, spline)
     if not spline:
         return SurfaceAttachment(c.rows, c.cols, link.ravel(), np.stack([c.a, c.a + 1], axis=1), c)
     if spline_options.local:
         depends = np.stack([c.a, c.a + 1, c.i, c.i + 1, np.zeros_like(c.a), np.full_like(c.a, len(x_seg) - 1)], axis=1)
         return SurfaceAttachment(c.rows, c.cols, np.concatenate([link.ravel(), out.ravel()]), depends, c)
-    frame = segment_frame(x_seg, name)
-    exn = np.cross(frame.x0 + frame.s_nodes[:, None] * frame.e_s - x_seg, frame.n)
     r_out, c_out, v_out = _global_spline_coo(c.i, hb, ht, c_p, frame.n, frame.e_c, frame.e_s, exn,
                                              frame.s_nodes, spline_options)
     return SurfaceAttachment(np.concatenate([c.rows, r_out]), np.concatenate([c.cols, c_out]),
