@@ -13,7 +13,6 @@ from scipy.sparse.linalg import LinearOperator, gmres
 from aeroelastic_components.loop_sweep import ReverseSweep
 
 
-
 class LoopBlockGS(om.LinearBlockGS):
     """Block Gauss-Seidel sweeps on the disciplines' own factorisations, accelerated by GMRES.
 
@@ -21,11 +20,12 @@ class LoopBlockGS(om.LinearBlockGS):
     the AIC LU and the beam's sparse LU) is an affine map z -> S(z) = T z + c of the state it
     carries to the next sweep: the d_outputs in forward mode, in reverse mode the d_inputs fed back
     by a later subsystem (the beam displacement's adjoint at the displacement transfer; the other
-    d_inputs are rewritten in every sweep before they are read: ``_carried_state``). Plain block Gauss-Seidel iterates z <- S(z) and contracts by the largest eigenvalue of
-    T, ~q / q_div: 11 sweeps at the seed's case 3. Here GMRES solves (I - T) z = c, one sweep per
-    Krylov vector (Saad 2003, sec. 6.5; the sweep is the preconditioner of Saad's sec. 9.3, applied
-    as a fixed operator from z = 0), then one last sweep from the solution sets every block: 5-7
-    sweeps at case 3, and no stagnation near divergence where the plain sweeps crawl.
+    d_inputs are rewritten in every sweep before they are read: ``_carried_state``). Plain block
+    Gauss-Seidel iterates z <- S(z) and contracts by the largest eigenvalue of T, ~q / q_div: 11
+    sweeps at the seed's case 3. Here GMRES solves (I - T) z = c, one sweep per Krylov vector (Saad
+    2003, sec. 6.5; the sweep is the preconditioner of Saad's sec. 9.3, applied as a fixed operator
+    from z = 0), then one last sweep from the solution sets every block: 5-7 sweeps at case 3, and
+    no stagnation near divergence where the plain sweeps crawl.
 
     * Stopping test. The residual of (I - T) z = c is the sweep's update S(z) - z. Its blocks
       (subsystems) differ by orders of magnitude (the load adjoint vs the beam residual scaled by
@@ -78,19 +78,20 @@ class LoopBlockGS(om.LinearBlockGS):
     def _setup_solvers(self, system, depth):
         super()._setup_solvers(system, depth)
         self._carried = {}
-        self._adjoints = []
-        self._array_sweep = None
-        self._recycled = None
         self.n_reused = 0
+        self._forget_linearisation()
 
     def _linearize(self):
         super()._linearize()
-        self._adjoints = []
-        self._array_sweep = None
-        self._recycled = None
+        self._forget_linearisation()
 
     def _set_complex_step_mode(self, active):
         super()._set_complex_step_mode(active)
+        self._forget_linearisation()
+
+    def _forget_linearisation(self):
+        """Drop what holds only for one linearisation: the kept adjoints, the array sweep (it reads
+        the partials) and the recycled Krylov vectors (pairs of the old operator)."""
         self._adjoints = []
         self._array_sweep = None
         self._recycled = None
