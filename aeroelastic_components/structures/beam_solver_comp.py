@@ -4,7 +4,7 @@ import openmdao.api as om
 
 from aeroelastic_components.csr_partial import CsrPartial
 from ..layout import BeamLayout
-from .beam_element import PROP_ORDER, rmatvec
+from .beam_element import PROP_ORDER
 from .beam_model import BeamModel, SparsePattern
 from .material import AL2024, Material
 
@@ -147,9 +147,7 @@ class BeamSolver(om.ImplicitComponent):
         if not self.options["coordinate_partials"]:
             return
         if "x_struct0" not in frozen:
-            ue = m.element_u(u)
-            dFx = m.element_cs_dx(inputs["x_struct0"], props,
-                                  lambda e: rmatvec(e.B, e.end_loads_B(ue)))       # (ne, 12, 6)
+            dFx = m.element_cs_dx(inputs["x_struct0"], props, lambda e: m.element_forces(e, u))   # (ne, 12, 6)
             partials["u_struct", "x_struct0"] = self._csr_x.matrix(self._pat_x.values(dFx, w))
         if m.hinge is not None and "hinge_axis" not in frozen:
             partials["u_struct", "hinge_axis"] = m.residual_dh(u, inputs["f_struct"], es, h_in).ravel()
