@@ -24,6 +24,8 @@ import math
 import tomllib
 from pathlib import Path
 
+from aeroelastic_components.flight_conditions import ALPHA_RANGE_DEG
+
 
 class ModelFileError(ValueError):
     """A model file key is unknown, missing, of the wrong type or out of range."""
@@ -126,7 +128,7 @@ SCHEMA = {
         "mach": (_number(0.0, 0.95, hi_open=True), 0.4),
         "altitude": (_number(0.0, 20000.0), None),
         "q": (_number(0.0, 1e7, lo_open=True), None),
-        "alpha_deg": (_number(-20.0, 20.0), 3.0),
+        "alpha_deg": (_number(*ALPHA_RANGE_DEG), 3.0),
         "lift": (_number(-1e8, 1e8), None),
     },
     "options": {
