@@ -22,9 +22,9 @@ class TrimBorderedSolver(om.LinearBlockGS):
     * rev, J^T x = b: x = x0 + xa x1 with x0 = sweep^T(b, xa = 0), x1 = sweep^T(0, xa = 1) and
       xa = (b_a - g(x0)) / g(x1), g(x) = j_aa xa + j_ya^T x_y the alpha row of J^T x.
     Each solve costs one sweep (one loop solve) plus one unit sweep per linearisation and matvec
-    scope (kept for further right-hand sides: total derivatives). The unit sweeps run with the point's own inputs
-    in fwd (external inputs drive only d0) and with the parent's scope in rev (their products with
-    the external inputs are combined with x0's as x is).
+    scope (kept for further right-hand sides: total derivatives). The unit sweeps run with the
+    point's own inputs in fwd (external inputs drive only d0) and with the parent's scope in rev
+    (their products with the external inputs are combined with x0's as x is).
     """
 
     def _declare_options(self):

@@ -25,7 +25,6 @@ class TrimNewton(LoopNewton):
         defaults = dict(solve_subsystems=True, maxiter=maxiter, max_sub_solves=maxiter, atol=1e-9, rtol=1e-10,
                         err_on_non_converge=True, norm_only=(f"{balance}.alpha",))
         super().__init__(**{**defaults, **kwargs})
-        self._balance = balance
         self.linesearch = om.BoundsEnforceLS(bound_enforcement="scalar", print_bound_enforce=False)
 
     def _iter_get_norm(self):
