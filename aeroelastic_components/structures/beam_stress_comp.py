@@ -2,6 +2,7 @@
 import numpy as np
 import openmdao.api as om
 
+from ..csr_partial import CsrPartial
 from .stress import point_stresses, von_mises
 
 REC_KEYS = ("rec_y", "rec_z", "rec_tau_T", "rec_tau_Vy", "rec_tau_Vz")
@@ -36,16 +37,20 @@ class BeamStress(om.ExplicitComponent):
     def setup_partials(self):
         ne, npt = self.options["n_elem"], self.options["n_points"]
         out = np.arange(ne * 2 * npt).reshape(ne, 2, npt)
+        # CSR (csr_partial.CsrPartial): the failure adjoint applies them (OpenMDAO's bincount on
+        # rows/cols is 3-4x slower)
         # loads: output (e, end, p) depends on load (e, end, k) for k = 0..5
-        self.declare_partials("von_mises", "element_loads", rows=np.repeat(out[..., None], 6, axis=3).ravel(),
-                              cols=(12 * np.arange(ne)[:, None, None, None] + 6 * np.arange(2)[None, :, None, None]
-                                    + np.arange(6)[None, None, None, :] + 0 * out[..., None]).ravel())
+        self._csr_loads = CsrPartial(np.repeat(out[..., None], 6, axis=3),
+                                     12 * np.arange(ne)[:, None, None, None] + 6 * np.arange(2)[None, :, None, None]
+                                     + np.arange(6)[None, None, None, :] + 0 * out[..., None], (out.size, 12 * ne))
+        self._csr_props = CsrPartial(out, np.repeat(np.arange(ne), 2 * npt), (out.size, ne))
+        self._csr_rec = CsrPartial(out, npt * np.arange(ne)[:, None, None] + np.arange(npt)[None, None, :] + 0 * out,
+                                   (out.size, ne * npt))
+        self.declare_partials("von_mises", "element_loads", val=self._csr_loads.matrix())
         for key in ("A", "I1", "I2", "I12"):
-            self.declare_partials("von_mises", key, rows=out.ravel(),
-                                  cols=np.repeat(np.arange(ne), 2 * npt))
-        rec_cols = (npt * np.arange(ne)[:, None, None] + np.arange(npt)[None, None, :] + 0 * out).ravel()
+            self.declare_partials("von_mises", key, val=self._csr_props.matrix())
         for key in REC_KEYS:
-            self.declare_partials("von_mises", key, rows=out.ravel(), cols=rec_cols)
+            self.declare_partials("von_mises", key, val=self._csr_rec.matrix())
 
     def _eval(self, inputs):
         loads = inputs["element_loads"]
@@ -75,13 +80,13 @@ class BeamStress(om.ExplicitComponent):
         one = np.ones_like(sigma)
         dvm_dload = np.stack([ds / A * one, dt * cVy * one, dt * cVz * one, dt * cT * one,
                               ds * (z * I1 - y * I12) / det, ds * (z * I12 - y * I2) / det], axis=-1)
-        partials["von_mises", "element_loads"] = dvm_dload.ravel()
-        partials["von_mises", "A"] = (ds * (-N / A ** 2) * one).ravel()
-        partials["von_mises", "I1"] = (ds * (z * My - sb * I2) / det).ravel()
-        partials["von_mises", "I2"] = (ds * (-y * Mz - sb * I1) / det).ravel()
-        partials["von_mises", "I12"] = (ds * (z * Mz - y * My + 2 * I12 * sb) / det).ravel()
-        partials["von_mises", "rec_y"] = (ds * (-a2)).ravel()
-        partials["von_mises", "rec_z"] = (ds * a1).ravel()
-        partials["von_mises", "rec_tau_T"] = (dt * T * one).ravel()
-        partials["von_mises", "rec_tau_Vy"] = (dt * Vy * one).ravel()
-        partials["von_mises", "rec_tau_Vz"] = (dt * Vz * one).ravel()
+        partials["von_mises", "element_loads"] = self._csr_loads.matrix(dvm_dload)
+        partials["von_mises", "A"] = self._csr_props.matrix(ds * (-N / A ** 2) * one)
+        partials["von_mises", "I1"] = self._csr_props.matrix(ds * (z * My - sb * I2) / det)
+        partials["von_mises", "I2"] = self._csr_props.matrix(ds * (-y * Mz - sb * I1) / det)
+        partials["von_mises", "I12"] = self._csr_props.matrix(ds * (z * Mz - y * My + 2 * I12 * sb) / det)
+        partials["von_mises", "rec_y"] = self._csr_rec.matrix(ds * (-a2))
+        partials["von_mises", "rec_z"] = self._csr_rec.matrix(ds * a1)
+        partials["von_mises", "rec_tau_T"] = self._csr_rec.matrix(dt * T * one)
+        partials["von_mises", "rec_tau_Vy"] = self._csr_rec.matrix(dt * Vy * one)
+        partials["von_mises", "rec_tau_Vz"] = self._csr_rec.matrix(dt * Vz * one)

@@ -2,6 +2,7 @@
 import numpy as np
 import openmdao.api as om
 
+from ..csr_partial import CsrPartial
 from ..layout import BeamLayout
 from .beam_element import PROP_ORDER, end_transfer, matvec, rmatvec
 from .beam_model import BeamModel, SparsePattern
@@ -59,13 +60,17 @@ class BeamInternalLoads(om.ExplicitComponent):
         ne, nn = lay.n_elements, lay.n_nodes
         els = m.elements
         out_rows = np.arange(12 * ne).reshape(ne, 12)
-        self.declare_partials("element_loads", "u_struct", rows=np.repeat(out_rows, 12, axis=1).ravel(),
-                              cols=np.tile(m.dofs, (1, 12)).ravel())
-        for key in PROP_ORDER:
-            self.declare_partials("element_loads", key, rows=out_rows.ravel(), cols=np.repeat(np.arange(ne), 12))
         self._xcols = np.concatenate([3 * els[:, :1] + np.arange(3), 3 * els[:, 1:] + np.arange(3)], axis=1)
-        self.declare_partials("element_loads", "x_struct0", rows=np.repeat(out_rows, 6, axis=1).ravel(),
-                              cols=np.repeat(self._xcols[:, None, :], 12, axis=1).ravel())
+        # CSR (csr_partial.CsrPartial): every adjoint of a stress, root or hinge response applies these
+        # (433 k entries w.r.t. u_struct on 3011 elements: 0.3 ms as CSR, 1.1 ms by OpenMDAO's bincount)
+        self._csr = {
+            "u_struct": CsrPartial(np.repeat(out_rows, 12, axis=1), np.tile(m.dofs, (1, 12)), (12 * ne, m.n_dof)),
+            "props": CsrPartial(out_rows, np.repeat(np.arange(ne), 12), (12 * ne, ne)),
+            "x_struct0": CsrPartial(np.repeat(out_rows, 6, axis=1), np.repeat(self._xcols[:, None, :], 12, axis=1),
+                                    (12 * ne, 3 * nn)),
+        }
+        for wrt in ("u_struct", "x_struct0") + PROP_ORDER:
+            self.declare_partials("element_loads", wrt, val=self._csr["props" if wrt in PROP_ORDER else wrt].matrix())
         # root element and end at the clamp
         c = lay.clamp
         hits = np.argwhere(els == c)
@@ -141,18 +146,18 @@ class BeamInternalLoads(om.ExplicitComponent):
         ue = m.element_u(u)
         H = end_transfer(es.L)                                     # (ne, 12, 6)
         M = np.matmul(H, np.matmul(es.Kbb, es.B))                  # loads = M u_e
-        partials["element_loads", "u_struct"] = M.ravel()
+        partials["element_loads", "u_struct"] = self._csr["u_struct"].matrix(M)
         FB = es.end_loads_B(ue)
         dFB = es.dFB_dprops(FB)                                    # (7, ne, 6)
         dL = np.einsum("nij,pnj->pni", H, dFB)                     # (7, ne, 12)
         for p, key in enumerate(PROP_ORDER):
-            partials["element_loads", key] = dL[p].ravel()
+            partials["element_loads", key] = self._csr["props"].matrix(dL[p])
         def loads_and_forces(e):                                   # one complex-step pass for both
             FBc = e.end_loads_B(ue)
             return np.concatenate([matvec(end_transfer(e.L), FBc), rmatvec(e.B, FBc)], axis=1)
         both = m.element_cs_dx(inputs["x_struct0"], props, loads_and_forces)   # (ne, 24, 6)
         dLx, Fx = both[:, :12], both[:, 12:]
-        partials["element_loads", "x_struct0"] = np.ascontiguousarray(dLx).ravel()
+        partials["element_loads", "x_struct0"] = self._csr["x_struct0"].matrix(dLx)
         re = self._root_e
         blk = M[re, 6 * self._root_end + 4:6 * self._root_end + 6, :]
         partials["root_bending_moment", "u_struct"] = blk.ravel()
