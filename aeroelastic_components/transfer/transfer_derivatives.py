@@ -15,8 +15,11 @@ G gives many derivatives at once:
 
 Each build gives Im(G)/h = dG/dx_e(r) for every row r, where e(r) is the one perturbed
 coordinate row r depends on; contracting with u (or f) gives the Jacobians. The builds are kept as
-COO of their nonzero imaginary parts (no CSR assembly: they are only contracted).
+COO of their nonzero imaginary parts, and so are the contraction maps (no CSR assembly: they are
+only contracted).
 """
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -26,17 +29,38 @@ from aeroelastic_components.transfer.transfer_matrix import (
 STEP = 1e-30
 
 
+@dataclass
+class Coo:
+    """Sparse entries (row, col, data) that are only contracted, never assembled (a scipy COO
+    matrix checks its indices on creation: 30 % of the 21 builds' cost on the finest mesh)."""
+    row: np.ndarray
+    col: np.ndarray
+    data: np.ndarray
+
+
 def _imaginary_part(blocks, aero_layout, beam_layout):
-    """Im(G) / STEP of a complex build as COO (global numbering), its nonzero entries only
-    (duplicates, the in-plane and spline parts of one entry, are summed where it is used)."""
+    """Im(G) / STEP of a complex build (global numbering), its nonzero entries only (duplicates,
+    the in-plane and spline parts of one entry, are summed where it is used)."""
     rows, cols, vals = [], [], []
     for r, c, v in global_blocks(blocks, aero_layout, beam_layout):
         nz = v.imag != 0.0
         rows.append(r[nz])
         cols.append(c[nz])
         vals.append(v.imag[nz] / STEP)
-    return sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                         shape=(3 * aero_layout.n_points, 6 * beam_layout.n_nodes))
+    return Coo(np.concatenate(rows), np.concatenate(cols), np.concatenate(vals))
+
+
+class ContractionMap:
+    """D with (values of a coordinate partial on its declared sparsity) = D @ v, kept as COO:
+    (place in the sparsity, entry of v, value), duplicates summed by the product. One product is
+    one bincount (1 ms for the 312 k entries of df_struct/dx_struct0 on the finest seed model);
+    assembling D as CSR instead cost 20 ms per geometry, for a map used once per flight point."""
+
+    def __init__(self, place, col, val, shape):
+        self.place, self.col, self.val, self.shape = place, col, val, shape
+
+    def __matmul__(self, v):
+        return np.bincount(self.place, self.val * v[self.col], minlength=self.shape[0])
 
 
 class TransferDerivatives:
@@ -134,7 +158,7 @@ class TransferDerivatives:
         return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=shape)
 
     def contraction_map(self, of, wrt, position):
-        """Sparse D with (values of d of/d wrt on a declared sparsity) = D @ v.
+        """ContractionMap D with (values of d of/d wrt on a declared sparsity) = D @ v.
 
         v is u_struct (of = 'u_aero') or f_aero.ravel() (of = 'f_struct'); wrt is 'x_aero0' or
         'x_struct0'; position(rows, cols) returns the index of each (row, col) in the declared
@@ -142,7 +166,7 @@ class TransferDerivatives:
         new u or f costs one sparse mat-vec. Raises RuntimeError if an entry falls outside.
         """
         passes = self.aero_passes if wrt == "x_aero0" else self.struct_passes
-        rows, cols, vals = [], [], []
+        places, cols, vals = [], [], []
         for c, coord in passes:
             e = coord[c.row]
             keep = e >= 0
@@ -161,13 +185,11 @@ class TransferDerivatives:
                                    f"sparsity declared at setup (the coordinates moved too far from "
                                    f"x_aero0_ref/x_struct0_ref); raise the option pattern_margin or give "
                                    f"reference coordinates closer to the run")
-            rows.append(pos)
+            places.append(pos)
             cols.append(k if of == "u_aero" else r)
             vals.append(v)
-        n_pattern = position.size
         n_v = self.n_cols if of == "u_aero" else self.n_rows
-        return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                             shape=(n_pattern, n_v))
+        return ContractionMap(np.concatenate(places), np.concatenate(cols), np.concatenate(vals), (position.size, n_v))
 
     def d_u_aero_d_x_aero0(self, u_struct):
         """d(G u)/d x_aero0, CSR (3 n_points, 3 n_points)."""
