@@ -8,9 +8,12 @@ iteration, in scalars (no temporaries). Formulas as in transfer_matrix's module 
 
     rigid link   u_P = proj (t + r x d),  t, r linear on the element (a, a + 1), weights (1 - xi, xi)
     local spline n (w(s) - c phi(s)),      Hermite bending and linear torsion on the interval (i, i + 1)
+
+``complex_step_passes`` runs the complex-step builds of transfer_derivatives for one surface in
+one compiled call, the passes in parallel (the same frame and value code as a single build).
 """
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 
 @njit(cache=True)
@@ -108,3 +111,92 @@ def attachment_values(p, x_seg, x0, e_s, e_c, nrm, s_nodes, exn, a, low, high, i
                 for dof in range(6):
                     out[q, r * 12 + k * 6 + dof] = six[dof] * nv[r]
     return link, out, hb, ht, c_p
+
+
+@njit(cache=True)
+def spline_frame(x_seg):
+    """Spline axis frame of a segment's nodes x_seg (N, 3), float or complex (no checks: see
+    transfer_matrix.segment_frame). Returns x0 (3,) first node, e_s (3,) unit axis through the
+    first and last node, e_c (3,) unit chordwise axis (x - (x.e_s) e_s), n = e_c x e_s, s_nodes (N,)
+    the nodes' stations along e_s from x0 and exn (N, 3) = e_k x n, the rigid arms from the nodes
+    to their projections on the axis crossed with n."""
+    nn = x_seg.shape[0]
+    x0 = x_seg[0].copy()
+    axis = x_seg[nn - 1] - x0
+    e_s = axis / np.sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2])
+    e_c = -e_s[0] * e_s
+    e_c[0] += 1.0
+    e_c = e_c / np.sqrt(e_c[0] * e_c[0] + e_c[1] * e_c[1] + e_c[2] * e_c[2])
+    n = np.empty(3, dtype=x_seg.dtype)
+    n[0] = e_c[1] * e_s[2] - e_c[2] * e_s[1]
+    n[1] = e_c[2] * e_s[0] - e_c[0] * e_s[2]
+    n[2] = e_c[0] * e_s[1] - e_c[1] * e_s[0]
+    s_nodes = np.empty(nn, dtype=x_seg.dtype)
+    exn = np.empty((nn, 3), dtype=x_seg.dtype)
+    for k in range(nn):
+        d = x_seg[k] - x0
+        s_nodes[k] = d[0] * e_s[0] + d[1] * e_s[1] + d[2] * e_s[2]
+        arm = x0 + s_nodes[k] * e_s - x_seg[k]
+        exn[k, 0] = arm[1] * n[2] - arm[2] * n[1]
+        exn[k, 1] = arm[2] * n[0] - arm[0] * n[2]
+        exn[k, 2] = arm[0] * n[1] - arm[1] * n[0]
+    return x0, e_s, e_c, n, s_nodes, exn
+
+
+@njit(cache=True, parallel=True)
+def complex_step_passes(p, x_seg, a, low, high, i, before, after, spline, coord, of_points, nodes, step,
+                        res, offset):
+    """Im(values of the surface block) / step of complex-step builds, one per pass, written to
+    res[k, offset:offset + n_parts m 36] (res (n_pass, E) float, E >= that).
+
+    Pass k adds i step to coordinate coord[k] of all points p (of_points[k]) or of the nodes
+    x_seg[nodes[k]] (nodes : (n_pass, N) bool). p (m, 3), x_seg (N, 3) real; the attachment
+    choices (a, low, high, i, before, after) as attachment_values, made on the real coordinates.
+    The values are in the order of the block's COO: the rigid-link part, link.ravel(), then with
+    the spline (n_parts = 2) the spline part, out.ravel().
+    """
+    n_pass, m, nn = coord.shape[0], p.shape[0], x_seg.shape[0]
+    for k in prange(n_pass):
+        pc = p.astype(np.complex128)
+        xc = x_seg.astype(np.complex128)
+        j = coord[k]
+        if of_points[k]:
+            for q in range(m):
+                pc[q, j] += 1j * step
+        else:
+            for node in range(nn):
+                if nodes[k, node]:
+                    xc[node, j] += 1j * step
+        x0, e_s, e_c, n, s_nodes, exn = spline_frame(xc)
+        link, out = attachment_values(pc, xc, x0, e_s, e_c, n, s_nodes, exn, a, low, high, i, before, after,
+                                      spline)[:2]
+        for q in range(m):
+            for e in range(36):
+                res[k, offset + 36 * q + e] = link[q, e].imag / step
+                if spline:
+                    res[k, offset + 36 * (m + q) + e] = out[q, e].imag / step
+
+
+@njit(cache=True, parallel=True)
+def nonzero_entries(vals, rows, cols):
+    """The nonzero entries of each row k of vals (n_pass, E), whose columns are the COO entries
+    (rows, cols) (E,): returns start (n_pass + 1,) and the concatenated rows, cols and values, pass k
+    at [start[k], start[k + 1])."""
+    n_pass, n_e = vals.shape
+    counts = np.zeros(n_pass, dtype=np.int64)
+    for k in prange(n_pass):
+        for e in range(n_e):
+            if vals[k, e] != 0.0:
+                counts[k] += 1
+    start = np.zeros(n_pass + 1, dtype=np.int64)
+    start[1:] = np.cumsum(counts)
+    r_out = np.empty(start[n_pass], dtype=rows.dtype)
+    c_out = np.empty(start[n_pass], dtype=cols.dtype)
+    v_out = np.empty(start[n_pass])
+    for k in prange(n_pass):
+        pos = start[k]
+        for e in range(n_e):
+            if vals[k, e] != 0.0:
+                r_out[pos], c_out[pos], v_out[pos] = rows[e], cols[e], vals[k, e]
+                pos += 1
+    return start, r_out, c_out, v_out

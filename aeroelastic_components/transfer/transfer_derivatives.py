@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from aeroelastic_components.transfer.attachment_kernel import complex_step_passes, nonzero_entries
 from aeroelastic_components.transfer.transfer_matrix import (
     BeamSplineOptions, build_surface_blocks, check_array, check_coordinates, check_method, global_blocks)
 
@@ -63,6 +64,45 @@ class ContractionMap:
         return np.bincount(self.place, self.val * v[self.col], minlength=self.shape[0])
 
 
+def _complex_step_builds(x_aero0, x_struct0, real_blocks, perturbations, args):
+    """Im(G)/STEP (Coo, nonzero entries) of one complex-step build per perturbation (j, nodes):
+    i STEP added to coordinate j of every aero point (nodes None) or of the beam nodes in the
+    boolean mask nodes. The rigid link and the local spline run all builds of a surface in one
+    compiled call (attachment_kernel.complex_step_passes: 58 -> ~15 ms on the finest seed model);
+    the global spline (flexible attachments) builds each through transfer_matrix."""
+    aero_layout, beam_layout = args[0], args[1]
+    if any(blk.depends is None for blk in real_blocks.values()):
+        builds = []
+        for j, nodes in perturbations:
+            xa, xs = x_aero0.astype(complex), x_struct0.astype(complex)
+            if nodes is None:
+                xa[:, j] += 1j * STEP
+            else:
+                xs[nodes, j] += 1j * STEP
+            builds.append(_imaginary_part(build_surface_blocks(xa, xs, *args, like=real_blocks),
+                                          aero_layout, beam_layout))
+        return builds
+    spline = args[2] != "rigid_link"
+    coord = np.array([j for j, _ in perturbations])
+    of_points = np.array([nodes is None for _, nodes in perturbations])
+    all_nodes = np.array([np.zeros(beam_layout.n_nodes, bool) if nodes is None else nodes for _, nodes in perturbations])
+    n_entries = [len(real_blocks[surf.name].choice.rows) for surf in aero_layout.surfaces]
+    vals = np.empty((len(perturbations), sum(n_entries)))
+    rows, cols = [], []
+    for surf, offset in zip(aero_layout.surfaces, np.cumsum([0] + n_entries[:-1])):
+        seg, points = beam_layout.segment(surf.name), aero_layout.point_slice(surf.name)
+        c = real_blocks[surf.name].choice
+        complex_step_passes(np.ascontiguousarray(x_aero0[points]),
+                            np.ascontiguousarray(x_struct0[seg.first_node:seg.last_node + 1]),
+                            c.a, c.low, c.high, c.i, c.before, c.after, spline, coord, of_points,
+                            np.ascontiguousarray(all_nodes[:, seg.first_node:seg.last_node + 1]), STEP,
+                            vals, offset)                    # (in the block's COO order: surface_block)
+        rows.append(c.rows + 3 * points.start)
+        cols.append(c.cols + 6 * seg.first_node)
+    start, rows, cols, vals = nonzero_entries(vals, np.concatenate(rows), np.concatenate(cols))
+    return [Coo(rows[a:b], cols[a:b], vals[a:b]) for a, b in zip(start[:-1], start[1:])]
+
+
 class TransferDerivatives:
     """dG/d(coordinates) at one geometry, ready to contract with u_struct or f_aero.
 
@@ -84,12 +124,8 @@ class TransferDerivatives:
         point_of_row = np.arange(self.n_rows) // 3
 
         # --- aero coordinates: all points' coordinate j at once
-        self.aero_passes = []
-        for j in range(3):
-            xc = x_aero0.astype(complex)
-            xc[:, j] += 1j * STEP
-            gi = _imaginary_part(build_surface_blocks(xc, x_struct0, *args, like=real_blocks), aero_layout, beam_layout)
-            self.aero_passes.append((gi, 3 * point_of_row + j))
+        perturbations = [(j, None) for j in range(3)]
+        aero_coords = [3 * point_of_row + j for j in range(3)]
 
         # --- struct coordinates: colour groups of nodes per segment
         groups = {}
@@ -103,7 +139,7 @@ class TransferDerivatives:
                 g = [np.array([0]), np.array([nn - 1])] + [inner[inner % 4 == m] for m in range(4)]
             groups[surf.name] = [seg.first_node + k for k in g if len(k)]
         n_groups = max(len(g) for g in groups.values())
-        self.struct_passes = []
+        struct_coords = []
         for ig in range(n_groups):
             perturbed = np.zeros(beam_layout.n_nodes, dtype=bool)
             for name, g in groups.items():
@@ -129,11 +165,12 @@ class TransferDerivatives:
                         raise RuntimeError("transfer derivatives: colouring saw two perturbed nodes for one point")
                 node_of_row[rows] = np.repeat(node, 3)
             for j in range(3):
-                xc = x_struct0.astype(complex)
-                xc[perturbed, j] += 1j * STEP
-                gi = _imaginary_part(build_surface_blocks(x_aero0, xc, *args, like=real_blocks), aero_layout, beam_layout)
-                coord = np.where(node_of_row >= 0, 3 * node_of_row + j, -1)
-                self.struct_passes.append((gi, coord))
+                perturbations.append((j, perturbed))
+                struct_coords.append(np.where(node_of_row >= 0, 3 * node_of_row + j, -1))
+
+        builds = _complex_step_builds(x_aero0, x_struct0, real_blocks, perturbations, args)
+        self.aero_passes = list(zip(builds[:3], aero_coords))
+        self.struct_passes = list(zip(builds[3:], struct_coords))
 
     @staticmethod
     def _contract_u(passes, u, shape):

@@ -53,7 +53,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from aeroelastic_components.layout import AeroLayout, BeamLayout
-from aeroelastic_components.transfer.attachment_kernel import attachment_values
+from aeroelastic_components.transfer.attachment_kernel import attachment_values, spline_frame
 
 METHODS = ("rigid_link", "beam_spline")
 
@@ -156,44 +156,36 @@ class SegmentFrame:
     """Spline axis frame of one beam segment (all arrays possibly complex).
 
     x0 (3,) first node; e_s, e_c, n (3,) spline axis, chordwise axis, normal;
-    s_nodes (N,) stations of the nodes along e_s measured from x0.
+    s_nodes (N,) stations of the nodes along e_s measured from x0; exn (N, 3) e_k x n, the rigid
+    arms from the nodes to their projections on the axis crossed with the normal
+    (w_k = n.t_k + (e_k x n).r_k).
     """
     x0: np.ndarray
     e_s: np.ndarray
     e_c: np.ndarray
     n: np.ndarray
     s_nodes: np.ndarray
+    exn: np.ndarray
 
 
 def segment_frame(x_seg, name):
-    """Spline axis frame of a segment with nodes ``x_seg`` (N, 3); checks the node spacing."""
-    x0 = x_seg[0]
-    axis = x_seg[-1] - x0
-    length = _norm(axis)
+    """Spline axis frame of a segment with nodes ``x_seg`` (N, 3); checks the node spacing
+    (values: attachment_kernel.spline_frame)."""
+    length = _norm(x_seg[-1] - x_seg[0])
     if length.real <= 0.0:
         raise ValueError(f"x_struct0: the first and last node of segment {name!r} coincide")
-    e_s = axis / length
-    e_c = np.array([1.0, 0.0, 0.0]) - e_s[0] * e_s
-    lc = _norm(e_c)
-    if lc.real < 1e-6:
+    e_s0 = ((x_seg[-1, 0] - x_seg[0, 0]) / length).real
+    if np.sqrt(max(1.0 - e_s0 * e_s0, 0.0)) < 1e-6:     # |x - (x.e_s) e_s|
         raise ValueError(f"x_struct0: segment {name!r} runs along the free stream (x); the spline "
                          f"plane (spline axis + x) is undefined")
-    e_c = e_c / lc
-    n = np.cross(e_c, e_s)
-    s_nodes = _dot(x_seg - x0, e_s)
-    ds = np.diff(s_nodes.real)
+    frame = SegmentFrame(*spline_frame(np.ascontiguousarray(x_seg)))
+    ds = np.diff(frame.s_nodes.real)
     bad = np.nonzero(ds <= 1e-9 * length.real)[0]
     if bad.size:
         k = int(bad[0])
         raise ValueError(f"x_struct0: nodes {k} and {k + 1} of segment {name!r} (local numbering) "
                          f"coincide or do not advance along the segment axis; element lengths must be > 0")
-    return SegmentFrame(x0, e_s, e_c, n, s_nodes)
-
-
-def axis_arms_x_normal(frame, x_seg):
-    """(N, 3) e_k x n: the rigid arms from the nodes x_seg to their projections on the spline axis,
-    crossed with the spline normal (w_k = n.t_k + (e_k x n).r_k)."""
-    return np.cross(frame.x0 + frame.s_nodes[:, None] * frame.e_s - x_seg, frame.n)
+    return frame
 
 
 def _interval(s_p, s_nodes):
@@ -348,7 +340,7 @@ def surface_block(p, x_seg, name, method, spline_options, choice=None):
     spline = method != "rigid_link"
     x_seg = np.ascontiguousarray(x_seg, dtype)
     frame = segment_frame(x_seg, name)
-    exn = axis_arms_x_normal(frame, x_seg)
+    exn = frame.exn
     link, out, hb, ht, c_p = attachment_values(np.ascontiguousarray(p, dtype), x_seg, frame.x0, frame.e_s,
                                                frame.e_c, frame.n, frame.s_nodes, exn,
                                                c.a, c.low, c.high, c.i, c.before, c.after, spline)

@@ -140,3 +140,32 @@ def test_points_on_beam_nodes_follow_one_branch(method):
     xm, xsm = model(60.0 - np.degrees(eps))[:2]
     fd = (transfer_matrix(xp, xsp, al, bl, method) @ u - transfer_matrix(xm, xsm, al, bl, method) @ u) / (2 * eps)
     assert np.max(np.abs(mine - fd)) < 1e-7 * np.max(np.abs(fd))
+
+
+@pytest.mark.parametrize("method,options", CASES[:2])
+def test_compiled_complex_step_builds_equal_the_per_build_path(method, options):
+    """The compiled passes (attachment_kernel.complex_step_passes, all builds of a surface in one
+    parallel call) give the same Im(G) as complex builds through transfer_matrix's surface blocks,
+    the path the global spline takes: the same arithmetic, so equal to round-off (1e-14)."""
+    from aeroelastic_components.transfer.transfer_derivatives import STEP, _complex_step_builds, _imaginary_part
+    from aeroelastic_components.transfer.transfer_matrix import build_surface_blocks
+    import scipy.sparse as sp
+    xa, xs, al, bl = make_wing_winglet(60.0, le_sweep_deg=10.0, winglet_le_sweep_deg=30.0, twist_tip_deg=-3.0,
+                                       dihedral_deg=2.0, n_el_wing=7, aero_inset=0.013)
+    args = (al, bl, method, options)
+    real = build_surface_blocks(xa, xs, *args)
+    rng = np.random.default_rng(11)
+    perturbations = [(j, None) for j in range(3)] + [(j, rng.random(bl.n_nodes) < 0.3) for j in range(3)]
+    compiled = _complex_step_builds(xa, xs, real, perturbations, args)
+    shape = (3 * al.n_points, 6 * bl.n_nodes)
+    for (j, nodes), got in zip(perturbations, compiled):
+        xa_c, xs_c = xa.astype(complex), xs.astype(complex)
+        if nodes is None:
+            xa_c[:, j] += 1j * STEP
+        else:
+            xs_c[nodes, j] += 1j * STEP
+        ref = _imaginary_part(build_surface_blocks(xa_c, xs_c, *args, like=real), al, bl)
+        a = sp.coo_matrix((got.data, (got.row, got.col)), shape=shape).toarray()
+        b = sp.coo_matrix((ref.data, (ref.row, ref.col)), shape=shape).toarray()
+        assert np.abs(b).max() > 0
+        assert np.abs(a - b).max() <= 1e-14 * np.abs(b).max()
