@@ -177,14 +177,14 @@ def complex_step_passes(p, x_seg, a, low, high, i, before, after, spline, coord,
                     res[k, offset + 36 * (m + q) + e] = out[q, e].imag / step
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def nonzero_entries(vals, rows, cols):
     """The nonzero entries of each row k of vals (n_pass, E), whose columns are the COO entries
     (rows, cols) (E,): returns start (n_pass + 1,) and the concatenated rows, cols and values, pass k
     at [start[k], start[k + 1])."""
     n_pass, n_e = vals.shape
     counts = np.zeros(n_pass, dtype=np.int64)
-    for k in prange(n_pass):
+    for k in range(n_pass):
         for e in range(n_e):
             if vals[k, e] != 0.0:
                 counts[k] += 1
@@ -193,7 +193,7 @@ def nonzero_entries(vals, rows, cols):
     r_out = np.empty(start[n_pass], dtype=rows.dtype)
     c_out = np.empty(start[n_pass], dtype=cols.dtype)
     v_out = np.empty(start[n_pass])
-    for k in prange(n_pass):
+    for k in range(n_pass):
         pos = start[k]
         for e in range(n_e):
             if vals[k, e] != 0.0:

@@ -99,7 +99,8 @@ def _complex_step_builds(x_aero0, x_struct0, real_blocks, perturbations, args):
                             vals, offset)                    # (in the block's COO order: surface_block)
         rows.append(c.rows + 3 * points.start)
         cols.append(c.cols + 6 * seg.first_node)
-    start, rows, cols, vals = nonzero_entries(vals, np.concatenate(rows), np.concatenate(cols))
+    start, rows, cols, vals = nonzero_entries(vals, np.concatenate(rows).astype(np.int32),
+                                              np.concatenate(cols).astype(np.int32))
     return [Coo(rows[a:b], cols[a:b], vals[a:b]) for a, b in zip(start[:-1], start[1:])]
 
 
