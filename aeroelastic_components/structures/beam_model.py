@@ -447,17 +447,20 @@ class BeamModel:
         """Element-level complex step of fn(ElementSet) (n_elem, m) w.r.t. the element's node coordinates.
 
         Each element is perturbed at its own end coordinate only (all elements at once), so the
-        result is exact to machine precision. Returns (n_elem, m, 6): columns [xA, yA, zA, xB, yB, zB].
+        result is exact to machine precision. An element depends on its ends through d = xB - xA
+        alone (length and axes; the orientation vector is fixed), so d/dxA = -d/dxB: 3 passes, not 6
+        (a complex perturbation of xA is the conjugate one of xB, so the sign flip is exact).
+        Returns (n_elem, m, 6): columns [xA, yA, zA, xB, yB, zB].
         """
         x = np.asarray(x_struct0, dtype=float).reshape(-1, 3)
         props = section.as_dict() if hasattr(section, "as_dict") else section
-        return np.stack([np.imag(fn(es)) / step for es in self._perturbed_sets(x, props, step)], axis=-1)
+        d_b = np.stack([np.imag(fn(es)) / step for es in self._perturbed_sets(x, props, step)], axis=-1)
+        return np.concatenate([-d_b, d_b], axis=-1)
 
     def _perturbed_sets(self, x, props, step):
-        """The six complex-step ElementSets of element_cs_dx (end A x, y, z, then end B), the last
-        geometry's kept for every BeamModel of the same beam: the beam solver and the internal
-        loads linearise at the same nodes and sections (0.03 s of the finest seed model's 0.06 s
-        internal-loads partials; 6 sets of 3011 elements, ~40 MB)."""
+        """The three complex-step ElementSets of element_cs_dx (end B x, y, z), the last geometry's
+        kept for every BeamModel of the same beam: the beam solver and the internal loads linearise
+        at the same nodes and sections (3 sets of 3011 elements on the finest seed model, ~20 MB)."""
         key = (self.elements.tobytes(), self.orientation.tobytes(), float(self.material.E),
                float(self.material.G), x.tobytes(), step,
                tuple((k, str(np.asarray(props[k]).dtype), np.asarray(props[k]).tobytes()) for k in sorted(props)))
@@ -465,12 +468,11 @@ class BeamModel:
             els = self.elements
             xA, xB = x[els[:, 0]].astype(complex), x[els[:, 1]].astype(complex)
             sets = []
-            for end in (0, 1):
-                for c in range(3):
-                    pA, pB = xA.copy(), xB.copy()
-                    (pA if end == 0 else pB)[:, c] += 1j * step
-                    sets.append(ElementSet(pA, pB, self.orientation, self.material.E, self.material.G, props,
-                                           check=False))
+            for c in range(3):
+                pB = xB.copy()
+                pB[:, c] += 1j * step
+                sets.append(ElementSet(xA, pB, self.orientation, self.material.E, self.material.G, props,
+                                       check=False))
             _PERTURBED_SETS.clear()
             _PERTURBED_SETS.update(key=key, sets=sets)
         return _PERTURBED_SETS["sets"]
