@@ -62,12 +62,17 @@ class TransferCache:
 
 @dataclass
 class DeclaredPattern:
-    """Fixed sparsity (rows, cols) of one partial, with a check that a matrix fits in it."""
+    """Fixed sparsity (rows, cols) of one partial, with a check that a matrix fits in it.
+
+    mask, block: the pattern is kron(mask, ones(block)) in the entry order of _kron_pattern
+    (mask a canonical CSR: contraction_kernel finds places from it)."""
     rows: np.ndarray
     cols: np.ndarray
     shape: tuple
     of: str
     wrt: str
+    mask: sp.csr_matrix
+    block: tuple
 
     def __post_init__(self):
         self._csr = None
@@ -108,12 +113,15 @@ class DeclaredPattern:
 
 
 def _kron_pattern(node_mask, block):
-    """rows, cols of kron(node_mask, ones(block))."""
-    c = sp.coo_matrix(node_mask)
+    """rows, cols of kron(node_mask, ones(block)), ordered by (mask entry in CSR order, row and
+    column in the block), and node_mask as the canonical CSR (sorted, no duplicates) they follow."""
+    mask = sp.csr_matrix(node_mask, dtype=bool)
+    mask.sum_duplicates()                      # (also sorts the indices)
+    c = mask.tocoo()
     br, bc = block
     rows = (br * c.row[:, None, None] + np.arange(br)[None, :, None] + 0 * np.arange(bc)[None, None, :]).ravel()
     cols = (bc * c.col[:, None, None] + 0 * np.arange(br)[None, :, None] + np.arange(bc)[None, None, :]).ravel()
-    return rows, cols
+    return rows, cols, mask
 
 
 def attachment_windows(aero_layout, beam_layout, method, g_ref=None, margin=2):
@@ -181,15 +189,14 @@ def partial_patterns(aero_layout, beam_layout, method, g_ref=None, margin=2):
     node_node = (attach.T.astype(float) @ depend.astype(float)) > 0
     _check_size(18 * node_node.nnz, "df_struct/dx_struct0")
     out = {}
-    r, c = _kron_pattern(attach, (3, 6))
-    out["u_aero", "u_struct"] = DeclaredPattern(r, c, (n3p, n6), "u_aero", "u_struct")
-    out["f_struct", "f_aero"] = DeclaredPattern(c, r, (n6, n3p), "f_struct", "f_aero")
-    r, c = _kron_pattern(sp.identity(aero_layout.n_points, dtype=bool, format="csr"), (3, 3))
-    out["u_aero", "x_aero0"] = DeclaredPattern(r, c, (n3p, n3p), "u_aero", "x_aero0")
-    r, c = _kron_pattern(depend, (3, 3))
-    out["u_aero", "x_struct0"] = DeclaredPattern(r, c, (n3p, n3s), "u_aero", "x_struct0")
-    r, c = _kron_pattern(attach.T.tocsr(), (6, 3))
-    out["f_struct", "x_aero0"] = DeclaredPattern(r, c, (n6, n3p), "f_struct", "x_aero0")
-    r, c = _kron_pattern(node_node, (6, 3))
-    out["f_struct", "x_struct0"] = DeclaredPattern(r, c, (n6, n3s), "f_struct", "x_struct0")
+    r, c, m = _kron_pattern(attach, (3, 6))
+    out["u_aero", "u_struct"] = DeclaredPattern(r, c, (n3p, n6), "u_aero", "u_struct", m, (3, 6))
+    out["f_struct", "f_aero"] = DeclaredPattern(c, r, (n6, n3p), "f_struct", "f_aero", None, None)
+    for (of, wrt), mask, block, shape in (
+            (("u_aero", "x_aero0"), sp.identity(aero_layout.n_points, dtype=bool, format="csr"), (3, 3), (n3p, n3p)),
+            (("u_aero", "x_struct0"), depend, (3, 3), (n3p, n3s)),
+            (("f_struct", "x_aero0"), attach.T, (6, 3), (n6, n3p)),
+            (("f_struct", "x_struct0"), node_node, (6, 3), (n6, n3s))):
+        r, c, m = _kron_pattern(mask, block)
+        out[of, wrt] = DeclaredPattern(r, c, shape, of, wrt, m, block)
     return out

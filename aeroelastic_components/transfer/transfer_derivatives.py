@@ -24,6 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from aeroelastic_components.transfer.attachment_kernel import complex_step_passes, nonzero_entries
+from aeroelastic_components.transfer.contraction_kernel import coo_matvec, kron_map_entries
 from aeroelastic_components.transfer.transfer_matrix import (
     BeamSplineOptions, build_surface_blocks, check_array, check_coordinates, check_method, global_blocks)
 
@@ -53,19 +54,20 @@ def _imaginary_part(blocks, aero_layout, beam_layout):
 
 class ContractionMap:
     """D with (values of a coordinate partial on its declared sparsity) = D @ v, kept as COO:
-    (place in the sparsity, entry of v, value), duplicates summed by the product. One product is
-    one bincount (1 ms for the 312 k entries of df_struct/dx_struct0 on the finest seed model);
-    assembling D as CSR instead cost 20 ms per geometry, for a map used once per flight point."""
+    (place in the sparsity, entry of v, value), duplicates summed by the product
+    (contraction_kernel.coo_matvec). Assembling D as CSR cost 20 ms per geometry on the finest seed
+    model, for a map used once per flight point."""
 
     def __init__(self, place, col, val, shape):
         self.place, self.col, self.val, self.shape = place, col, val, shape
 
     def __matmul__(self, v):
-        return np.bincount(self.place, self.val * v[self.col], minlength=self.shape[0])
+        return coo_matvec(self.place, self.col, self.val, np.ascontiguousarray(v, dtype=float), self.shape[0])
 
 
 def _complex_step_builds(x_aero0, x_struct0, real_blocks, perturbations, args):
-    """Im(G)/STEP (Coo, nonzero entries) of one complex-step build per perturbation (j, nodes):
+    """Im(G)/STEP (nonzero entries) of one complex-step build per perturbation (j, nodes), as
+    start (n_pass + 1,) and the concatenated rows, cols, vals (pass k at start[k]:start[k + 1]):
     i STEP added to coordinate j of every aero point (nodes None) or of the beam nodes in the
     boolean mask nodes. The rigid link and the local spline run all builds of a surface in one
     compiled call (attachment_kernel.complex_step_passes: 58 -> ~15 ms on the finest seed model);
@@ -81,7 +83,8 @@ def _complex_step_builds(x_aero0, x_struct0, real_blocks, perturbations, args):
                 xs[nodes, j] += 1j * STEP
             builds.append(_imaginary_part(build_surface_blocks(xa, xs, *args, like=real_blocks),
                                           aero_layout, beam_layout))
-        return builds
+        start = np.cumsum([0] + [len(b.data) for b in builds])
+        return (start,) + tuple(np.concatenate([getattr(b, f) for b in builds]) for f in ("row", "col", "data"))
     spline = args[2] != "rigid_link"
     coord = np.array([j for j, _ in perturbations])
     of_points = np.array([nodes is None for _, nodes in perturbations])
@@ -99,9 +102,7 @@ def _complex_step_builds(x_aero0, x_struct0, real_blocks, perturbations, args):
                             vals, offset)                    # (in the block's COO order: surface_block)
         rows.append(c.rows + 3 * points.start)
         cols.append(c.cols + 6 * seg.first_node)
-    start, rows, cols, vals = nonzero_entries(vals, np.concatenate(rows).astype(np.int32),
-                                              np.concatenate(cols).astype(np.int32))
-    return [Coo(rows[a:b], cols[a:b], vals[a:b]) for a, b in zip(start[:-1], start[1:])]
+    return nonzero_entries(vals, np.concatenate(rows).astype(np.int32), np.concatenate(cols).astype(np.int32))
 
 
 class TransferDerivatives:
@@ -169,7 +170,10 @@ class TransferDerivatives:
                 perturbations.append((j, perturbed))
                 struct_coords.append(np.where(node_of_row >= 0, 3 * node_of_row + j, -1))
 
-        builds = _complex_step_builds(x_aero0, x_struct0, real_blocks, perturbations, args)
+        self._entries = _complex_step_builds(x_aero0, x_struct0, real_blocks, perturbations, args)
+        self._coords = np.array(aero_coords + struct_coords)
+        start, rows, cols, vals = self._entries
+        builds = [Coo(rows[a:b], cols[a:b], vals[a:b]) for a, b in zip(start[:-1], start[1:])]
         self.aero_passes = list(zip(builds[:3], aero_coords))
         self.struct_passes = list(zip(builds[3:], struct_coords))
 
@@ -195,39 +199,25 @@ class TransferDerivatives:
             vals.append(c.data[keep] * f[c.row[keep]])
         return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=shape)
 
-    def contraction_map(self, of, wrt, position):
+    def contraction_map(self, of, wrt, pattern):
         """ContractionMap D with (values of d of/d wrt on a declared sparsity) = D @ v.
 
         v is u_struct (of = 'u_aero') or f_aero.ravel() (of = 'f_struct'); wrt is 'x_aero0' or
-        'x_struct0'; position(rows, cols) returns the index of each (row, col) in the declared
-        sparsity, -1 outside. The partials are linear in v, so after one build per geometry a
-        new u or f costs one sparse mat-vec. Raises RuntimeError if an entry falls outside.
+        'x_struct0'; pattern the declared Kronecker sparsity (transfer_cache.DeclaredPattern). The
+        partials are linear in v, so after one build per geometry a new u or f costs one product.
+        Raises RuntimeError if an entry falls outside the pattern.
         """
-        passes = self.aero_passes if wrt == "x_aero0" else self.struct_passes
-        places, cols, vals = [], [], []
-        for c, coord in passes:
-            e = coord[c.row]
-            keep = e >= 0
-            r, k, v, e = c.row[keep], c.col[keep], c.data[keep], e[keep]
-            if of == "u_aero":
-                # the entry's place depends on its row alone (row, the row's coordinate): one
-                # lookup per row of G, not per entry
-                row_pos = np.full(self.n_rows, -1)
-                hit = np.flatnonzero(coord >= 0)
-                row_pos[hit] = position(hit, coord[hit])
-                pos = row_pos[r]
-            else:
-                pos = position(k, e)
-            if np.any(pos < 0):
-                raise RuntimeError(f"d{of}/d{wrt}: the aero points now attach to beam nodes outside the "
-                                   f"sparsity declared at setup (the coordinates moved too far from "
-                                   f"x_aero0_ref/x_struct0_ref); raise the option pattern_margin or give "
-                                   f"reference coordinates closer to the run")
-            places.append(pos)
-            cols.append(k if of == "u_aero" else r)
-            vals.append(v)
-        n_v = self.n_cols if of == "u_aero" else self.n_rows
-        return ContractionMap(np.concatenate(places), np.concatenate(cols), np.concatenate(vals), (position.size, n_v))
+        first, last = (0, 3) if wrt == "x_aero0" else (3, len(self._coords))
+        m = pattern.mask
+        place, col, val, outside = kron_map_entries(*self._entries, self._coords, first, last, of == "u_aero",
+                                                    m.indptr.astype(np.int64), m.indices.astype(np.int64),
+                                                    *pattern.block)
+        if outside:
+            raise RuntimeError(f"d{of}/d{wrt}: the aero points now attach to beam nodes outside the "
+                               f"sparsity declared at setup (the coordinates moved too far from "
+                               f"x_aero0_ref/x_struct0_ref); raise the option pattern_margin or give "
+                               f"reference coordinates closer to the run")
+        return ContractionMap(place, col, val, (pattern.size, self.n_cols if of == "u_aero" else self.n_rows))
 
     def d_u_aero_d_x_aero0(self, u_struct):
         """d(G u)/d x_aero0, CSR (3 n_points, 3 n_points)."""

@@ -156,16 +156,17 @@ def test_compiled_complex_step_builds_equal_the_per_build_path(method, options):
     real = build_surface_blocks(xa, xs, *args)
     rng = np.random.default_rng(11)
     perturbations = [(j, None) for j in range(3)] + [(j, rng.random(bl.n_nodes) < 0.3) for j in range(3)]
-    compiled = _complex_step_builds(xa, xs, real, perturbations, args)
+    start, rows, cols, vals = _complex_step_builds(xa, xs, real, perturbations, args)
     shape = (3 * al.n_points, 6 * bl.n_nodes)
-    for (j, nodes), got in zip(perturbations, compiled):
+    for k, (j, nodes) in enumerate(perturbations):
+        got = slice(start[k], start[k + 1])
         xa_c, xs_c = xa.astype(complex), xs.astype(complex)
         if nodes is None:
             xa_c[:, j] += 1j * STEP
         else:
             xs_c[nodes, j] += 1j * STEP
         ref = _imaginary_part(build_surface_blocks(xa_c, xs_c, *args, like=real), al, bl)
-        a = sp.coo_matrix((got.data, (got.row, got.col)), shape=shape).toarray()
+        a = sp.coo_matrix((vals[got], (rows[got], cols[got])), shape=shape).toarray()
         b = sp.coo_matrix((ref.data, (ref.row, ref.col)), shape=shape).toarray()
         assert np.abs(b).max() > 0
         assert np.abs(a - b).max() <= 1e-14 * np.abs(b).max()
