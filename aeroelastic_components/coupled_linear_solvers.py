@@ -8,6 +8,7 @@ loop's external inputs (the default 'lbgs').
 """
 import numpy as np
 import openmdao.api as om
+import scipy.linalg
 from scipy.sparse.linalg import LinearOperator, gmres
 
 from aeroelastic_components.loop_sweep import ReverseSweep
@@ -163,19 +164,23 @@ class LoopBlockGS(om.LinearBlockGS):
         """Keep this solve's right-hand side, scope and end state (d_outputs, d_residuals, d_inputs:
         the adjoint and its external products), the newest ``kept_adjoints``."""
         state = tuple(v.asarray(copy=True) for v in self._loop_vectors())
-        self._adjoints = (self._adjoints + [(self._rhs_vec.copy(), self._scope_out, self._scope_in, state)]
-                          )[-self.options["kept_adjoints"]:]
+        self._adjoints = (self._adjoints + [(self._rhs_vec.copy(), np.linalg.norm(self._rhs_vec), self._scope_out,
+                                             self._scope_in, state)])[-self.options["kept_adjoints"]:]
 
     def _reuse_adjoint(self):
         """If the right-hand side is a multiple s of a kept one with the same scope (to 1e-3 rtol:
         CL and lift, lift = q S CL, reach the loop as parallel seeds), set the end state to s times
         the kept one, with no sweep (the state is linear in the right-hand side), and return True."""
         b = self._rhs_vec
-        for rhs, scope_out, scope_in, state in self._adjoints:
+        b_norm = np.linalg.norm(b)
+        for rhs, rhs_norm, scope_out, scope_in, state in self._adjoints:
             if scope_out != self._scope_out or scope_in != self._scope_in:
                 continue
-            s = (b @ rhs) / (rhs @ rhs)
-            if np.linalg.norm(b - s * rhs) <= 1e-3 * self.options["rtol"] * np.linalg.norm(b):
+            dot = b @ rhs
+            if abs(dot) < (1.0 - 1e-6) * b_norm * rhs_norm:   # not parallel (Cauchy-Schwarz): one product
+                continue
+            s = dot / rhs_norm ** 2
+            if np.linalg.norm(b - s * rhs) <= 1e-3 * self.options["rtol"] * b_norm:
                 for vec, kept in zip(self._loop_vectors(), state):
                     vec.set_val(s * kept)
                 self._iter_count = 0
@@ -246,9 +251,9 @@ class LoopBlockGS(om.LinearBlockGS):
         # recycling (adjoint, one scaling for all blocks: the scaled operator is I - T itself)
         recycled = None
         if adjoint and self.options["recycled_vectors"] and np.all(scale == scale[0]):
-            if self._recycled is None or self._recycled[0].shape[1] != c.size:
-                self._recycled = (np.zeros((0, c.size)), np.zeros((0, c.size)))
-            recycled = self._recycled
+            if self._recycled is None or self._recycled.size != c.size:
+                self._recycled = RecycledSpace(self.options["recycled_vectors"], c.size)
+            recycled = self._recycled.pairs()
             h = recycled[0] @ c                              # the best z in span(U): U C^T c
             z = h @ recycled[1]
             residual = scale * (c - h @ recycled[0])
@@ -257,7 +262,7 @@ class LoopBlockGS(om.LinearBlockGS):
         while res_norm > target and self._iter_count < maxiter:
             z, res_norm = self._gmres_cycle(state, z, scale, residual, res_norm, target,
                                             min(restart, maxiter - self._iter_count), recycled)
-            recycled = self._recycled if recycled is not None else None
+            recycled = self._recycled.pairs() if recycled is not None else None
             if res_norm > target and self._iter_count < maxiter:    # restart from the true residual
                 residual = scale * (self._sweep(state, z) + c - z)
                 res_norm = np.linalg.norm(residual)
@@ -348,9 +353,32 @@ class LoopBlockGS(om.LinearBlockGS):
         if n == 0:
             return
         c_new = (q.T @ v_m1)[:n]
-        u_new = np.linalg.solve(r[:n, :n].T, (v_m - proj.T @ u_rec)[:n])
-        cap = self.options["recycled_vectors"]
-        self._recycled = (np.vstack([c_rec, c_new])[-cap:], np.vstack([u_rec, u_new])[-cap:])
+        # (triangular solve: numpy's general solve with the 18 k right-hand sides took 3x as long)
+        u_new = scipy.linalg.solve_triangular(r[:n, :n], (v_m - proj.T @ u_rec)[:n], trans="T")
+        self._recycled.add(c_new, u_new)
+
+
+class RecycledSpace:
+    """The recycled pairs (C, U) of LoopBlockGS, at most ``capacity`` of length ``size``, in fixed
+    buffers: a new pair overwrites the oldest (no copy of the kept ones per cycle). Their order
+    does not matter: C is orthonormal and each solve projects on all of it."""
+
+    def __init__(self, capacity, size):
+        self.size = size
+        self._c, self._u = np.zeros((capacity, size)), np.zeros((capacity, size))
+        self._count, self._next = 0, 0
+
+    def pairs(self):
+        """(C, U) as (k, size) views, k <= capacity."""
+        return self._c[:self._count], self._u[:self._count]
+
+    def add(self, c_new, u_new):
+        """Keep the new pairs (rows), the oldest dropped beyond the capacity."""
+        cap = len(self._c)
+        for c_row, u_row in zip(c_new[-cap:], u_new[-cap:]):
+            self._c[self._next], self._u[self._next] = c_row, u_row
+            self._next = (self._next + 1) % cap
+            self._count = min(self._count + 1, cap)
 
 
 class ZeroStartBlockGS(om.LinearBlockGS):
