@@ -8,7 +8,6 @@ loop's external inputs (the default 'lbgs').
 """
 import numpy as np
 import openmdao.api as om
-import scipy.linalg
 from scipy.sparse.linalg import LinearOperator, gmres
 
 from aeroelastic_components.loop_sweep import ReverseSweep
@@ -353,8 +352,11 @@ class LoopBlockGS(om.LinearBlockGS):
         if n == 0:
             return
         c_new = (q.T @ v_m1)[:n]
-        # (triangular solve: numpy's general solve with the 18 k right-hand sides took 3x as long)
-        u_new = scipy.linalg.solve_triangular(r[:n, :n], (v_m - proj.T @ u_rec)[:n], trans="T")
+        # R^-T (n x n, n <= restart) times the rows: numpy's general solve with the 18 k right-hand
+        # sides took 1.8 ms; scipy's solve_triangular wakes scipy's BLAS threads, which then spin
+        # against numpy's and numba's on a 2-core machine (the finest model's adjoint solves
+        # 0.41 -> 0.69 s)
+        u_new = np.linalg.inv(r[:n, :n]).T @ (v_m - proj.T @ u_rec)[:n]
         self._recycled.add(c_new, u_new)
 
 
