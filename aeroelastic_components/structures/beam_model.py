@@ -37,6 +37,7 @@ from scipy.sparse.csgraph import connected_components
 
 from .beam_element import ElementSet, element_dofs, end_transfer, matvec, rmatvec
 from .section import validate_section
+from .sparse_lu import SparseLU
 
 # the last geometry's complex-step ElementSets (BeamModel._perturbed_sets)
 _PERTURBED_SETS = {}
@@ -328,7 +329,8 @@ class BeamModel:
         return self.pattern_K.csc(kvals), self.pattern_P.csc(self.pattern_P.values(np.ones(self.n_dof), w))
 
     def factorize(self, K_sys):
-        """splu of K_sys; ValueError if singular."""
+        """splu of K_sys as a SparseLU (compiled triangular solves on SuperLU's factors); ValueError
+        if singular."""
         try:
             lu = spla.splu(K_sys.tocsc())
         except RuntimeError as err:
@@ -338,7 +340,7 @@ class BeamModel:
         if not np.all(np.isfinite(d)) or d.min() <= 1e-13 * d.max():
             raise ValueError("BeamModel: the structural system matrix is singular or numerically singular "
                              f"(|U_ii| min/max = {d.min():.3g}/{d.max():.3g}); check clamp, sections and hinge")
-        return lu
+        return SparseLU(lu)
 
     def solve(self, x_struct0, section, f_struct, hinge_axis=None):
         """Static displacements u_struct (6 n_nodes,) for nodal loads f_struct (6 n_nodes,) N and N*m."""
