@@ -63,6 +63,18 @@ def _transposed(subjac, n_rows, n_cols, to_phys):
     return sp.csr_matrix((data, (cols, rows)), shape=(n_cols, n_rows))
 
 
+def _without_zeros(mat_t):
+    """A sparse matrix without its stored zeros, if they are over a third of its entries (a copy:
+    the loop's own partials are applied in every sweep). The transfers' partials are declared on
+    attachment windows widened by pattern_margin nodes, so about half of G's declared entries are
+    zero (209 k declared on the finest seed model)."""
+    if not sp.issparse(mat_t) or np.count_nonzero(mat_t.data) > 2 * mat_t.nnz // 3:
+        return mat_t
+    mat_t = mat_t.copy()
+    mat_t.eliminate_zeros()
+    return mat_t
+
+
 def _residual_to_physical(comp):
     """{output: (n,) factors from the scaled to the physical d_residuals} as the component's
     ``_unscaled_context`` applies them in a reverse product, or None without residual scaling."""
@@ -134,6 +146,8 @@ class ReverseSweep:
                     return None
                 # external inputs (None: the loop's own) enter the last sweep only, if in its scope
                 external = None if internal(wrt) else wrt
+                if external is None:
+                    mat_t = _without_zeros(mat_t)
                 products.append((slice(*cols), slice(*rows), mat_t, external))
             steps.append((comp, gather, products))
         return cls(system, steps, carried, len(system._dinputs))
