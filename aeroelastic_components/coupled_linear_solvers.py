@@ -68,7 +68,7 @@ class LoopBlockGS(om.LinearBlockGS):
         self.options.declare("array_sweeps", default=True, types=bool,
                              desc="reverse sweeps inside an adjoint solve as array operations "
                                   "(loop_sweep.ReverseSweep) where the loop allows; False: through OpenMDAO")
-        self.options.declare("recycled_vectors", default=20, types=int, lower=0,
+        self.options.declare("recycled_vectors", default=40, types=int, lower=0,
                              desc="Krylov vectors an adjoint solve hands to the next ones of the same "
                                   "linearisation (deflation, GCRO; 0: none)")
         self.options.declare("kept_adjoints", default=12, types=int, lower=0,
@@ -293,9 +293,9 @@ class LoopBlockGS(om.LinearBlockGS):
         vectors are kept orthogonal to C (A V_m = C^T B + V_m+1 H), the iterate minimises the
         residual over span(U) + the Krylov space (z += V y - U^T B y), and the cycle's own
         directions join the space: A (V_m - U^T B) R^-1 = V_m+1 Q for H = Q R (no extra sweep).
-        On the seed's finest model the 9 adjoint solves take 45 -> 30 Krylov sweeps with 20 vectors
-        kept (40: 26 sweeps, but each step then reads 40 vectors for the projections, and in our
-        measurements the solves were no faster).
+        On the seed's finest model the 9 adjoint solves take 63 -> 48 sweeps with 20 vectors kept
+        and 44 with 40 (the default: the adjoint solves 0.39 -> 0.33 s, medians of 5 alternated
+        --breakdown runs; 60 vectors: 44 sweeps too, the space then never fills).
 
         Not scipy's gmres (BestIterateGMRES uses it): that one accepts a cycle only on the true
         residual, which costs a sweep per cycle and sits at the sweeps' round-off floor: in the

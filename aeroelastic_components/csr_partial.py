@@ -32,9 +32,3 @@ class CsrPartial:
         template to declare with ``declare_partials(of, wrt, val=...)``)."""
         data = np.ones(self.size) if values is None else np.asarray(values).ravel()[self._order]
         return sp.csr_matrix((data, self._index.indices, self._index.indptr), shape=self.shape)
-
-    def position(self, rows, cols):
-        """Index of each (rows[i], cols[i]) in (rows, cols) order, -1 where it is not declared."""
-        if len(rows) == 0:
-            return np.zeros(0, dtype=int)
-        return np.asarray(self._index[rows, cols]).ravel().astype(int) - 1

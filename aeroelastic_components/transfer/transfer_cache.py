@@ -82,17 +82,13 @@ class DeclaredPattern:
         return len(self.rows)
 
     def _partial(self):
-        """The CsrPartial of this sparsity (built once): positions and CSR values."""
+        """The CsrPartial of this sparsity (built once): its CSR values."""
         if self._csr is None:
             try:
                 self._csr = CsrPartial(self.rows, self.cols, self.shape)
             except ValueError:
                 raise RuntimeError(f"d{self.of}/d{self.wrt}: the declared sparsity repeats entries") from None
         return self._csr
-
-    def __call__(self, rows, cols):
-        """Index of each (rows[i], cols[i]) in the declared sparsity, -1 where it is not declared."""
-        return self._partial().position(rows, cols)
 
     def csr(self, values=None):
         """The partial as a CSR matrix on the declared sparsity (csr_partial.CsrPartial); ``values``

@@ -34,7 +34,7 @@ STEP = 1e-30
 @dataclass
 class Coo:
     """Sparse entries (row, col, data) that are only contracted, never assembled (a scipy COO
-    matrix checks its indices on creation: 30 % of the 21 builds' cost on the finest mesh)."""
+    matrix checks its indices on creation)."""
     row: np.ndarray
     col: np.ndarray
     data: np.ndarray
@@ -70,8 +70,9 @@ def _complex_step_builds(x_aero0, x_struct0, real_blocks, perturbations, args):
     start (n_pass + 1,) and the concatenated rows, cols, vals (pass k at start[k]:start[k + 1]):
     i STEP added to coordinate j of every aero point (nodes None) or of the beam nodes in the
     boolean mask nodes. The rigid link and the local spline run all builds of a surface in one
-    compiled call (attachment_kernel.complex_step_passes: 58 -> ~15 ms on the finest seed model);
-    the global spline (flexible attachments) builds each through transfer_matrix."""
+    compiled call (attachment_kernel.complex_step_passes; the 21 builds and their nonzeros
+    58 -> 24 ms on the finest seed model); the global spline (flexible attachments) builds each
+    through transfer_matrix."""
     aero_layout, beam_layout = args[0], args[1]
     if any(blk.depends is None for blk in real_blocks.values()):
         builds = []
