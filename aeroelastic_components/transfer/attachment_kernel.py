@@ -15,6 +15,8 @@ one compiled call, the passes in parallel (the same frame and value code as a si
 import numpy as np
 from numba import njit, prange
 
+POINT_CHUNK = 64   # points per attachment_values call in complex_step_passes
+
 
 @njit(cache=True)
 def attachment_values(p, x_seg, x0, e_s, e_c, nrm, s_nodes, exn, a, low, high, i, before, after, spline):
@@ -168,13 +170,15 @@ def complex_step_passes(p, x_seg, a, low, high, i, before, after, spline, coord,
                 if nodes[k, node]:
                     xc[node, j] += 1j * step
         x0, e_s, e_c, n, s_nodes, exn = spline_frame(xc)
-        link, out = attachment_values(pc, xc, x0, e_s, e_c, n, s_nodes, exn, a, low, high, i, before, after,
-                                      spline)[:2]
-        for q in range(m):
-            for e in range(36):
-                res[k, offset + 36 * q + e] = link[q, e].imag / step
-                if spline:
-                    res[k, offset + 36 * (m + q) + e] = out[q, e].imag / step
+        for q0 in range(0, m, POINT_CHUNK):      # small temporaries (no fresh pages per pass)
+            q1 = min(q0 + POINT_CHUNK, m)
+            link, out = attachment_values(pc[q0:q1], xc, x0, e_s, e_c, n, s_nodes, exn, a[q0:q1], low[q0:q1],
+                                          high[q0:q1], i[q0:q1], before[q0:q1], after[q0:q1], spline)[:2]
+            for q in range(q0, q1):
+                for e in range(36):
+                    res[k, offset + 36 * q + e] = link[q - q0, e].imag / step
+                    if spline:
+                        res[k, offset + 36 * (m + q) + e] = out[q - q0, e].imag / step
 
 
 @njit(cache=True)
