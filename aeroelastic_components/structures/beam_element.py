@@ -199,8 +199,8 @@ def end_transfer(L):
 class ElementSet:
     """All element matrices of a beam line for one geometry and section (vectorised).
 
-    Attributes: L (n,), Lam (n,3,3), coef (7,n), f (n,6,6), Kbb (n,6,6), B (n,6,12),
-    Ke (n,12,12) global element stiffness.
+    Attributes: L (n,), Lam (n,3,3), coef (7,n), Kbb (n,6,6) = f^-1 in closed form (tip_stiffness;
+    the flexibility f itself is not needed), B (n,6,12), Ke (n,12,12) global element stiffness.
     """
 
     def __init__(self, xA, xB, v, E, G, props, check=True):
@@ -208,7 +208,6 @@ class ElementSet:
         self.props = props
         self.E, self.G = E, G
         self.coef = flexibility_coefficients(E, G, *(props[k] for k in PROP_ORDER))
-        self.f = flexibility_matrix(self.L, self.coef)
         self.Kbb = tip_stiffness(self.L, self.coef)
         self.B = deformation_matrix(self.L, self.Lam)
         self._Ke = None
