@@ -45,14 +45,15 @@ class LoopBlockGS(om.LinearBlockGS):
 
     * Array sweeps. The sweeps of an adjoint solve run as array operations on the loop's vectors
       (loop_sweep.ReverseSweep: the components' own solves, the transfers and the partials'
-      products without OpenMDAO's per-call machinery; 4.2 -> 2.7 ms per sweep on the finest seed
-      model; the last sweep also forms the products with the external inputs' partials in the
-      parent's scope), where the loop allows (``array_sweeps``).
+      products without OpenMDAO's per-call machinery, the loop's own sparse partials without the
+      zeros of their declared patterns; 4.2 -> 2.2 ms per sweep on the finest seed model; the last
+      sweep also forms the products with the external inputs' partials in the parent's scope),
+      where the loop allows (``array_sweeps``).
 
     * Recycling. An adjoint solve starts from, and keeps its Krylov vectors orthogonal to, the
       directions of the earlier adjoint solves of the same linearisation (GCRO: ``_gmres_cycle``,
       ``recycled_vectors``): the dominant eigenvectors of T, which every right-hand side excites,
-      are resolved once. Finest seed model: 9 adjoint solves in 48 sweeps instead of 63.
+      are resolved once. Finest seed model: 9 adjoint solves in 44 sweeps instead of 63.
 
     * Parallel right-hand sides. Adjoint solutions are kept until the next linearisation; an adjoint
       right-hand side that is a multiple of a kept one (lift and CL) is answered without a sweep, as

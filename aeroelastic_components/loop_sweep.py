@@ -1,9 +1,9 @@
 """The reverse block Gauss-Seidel sweep of the coupled loop as plain array operations.
 
 ``LoopBlockGS`` runs one sweep per Krylov vector of an adjoint solve. Through OpenMDAO that
-sweep costs 4.2 ms on the seed's finest model (3011 elements, 1800 boxes), of which the two LU
+sweep cost 4.2 ms on the seed's finest model (3011 elements, 1800 boxes), of which the two LU
 solves (AIC 1.15 ms, beam 0.6 ms) and the six sparse products with the loop's partials (0.4 ms)
-are half; the rest is the machinery around them (the rev transfers, scope filtering, a
+were half; the rest is the machinery around them (the rev transfers, scope filtering, a
 transposed view of each subjacobian per product). ``ReverseSweep`` does the same arithmetic on
 the loop's own vectors: the components' own ``_solve_linear`` (OpenMDAO's, so scaling and the
 explicit components' -1 diagonal are as in the library), the rev transfers as slice additions
@@ -11,7 +11,9 @@ and the products with the subjacobians, transposed once per linearisation. It co
 of a solve but the last: the loop's own inputs in scope, the solve's right-hand side (first
 sweep) or none (Krylov sweeps); the products with the external inputs' partials stay in the
 last sweep, which OpenMDAO runs. 2.7 ms per sweep, the kernels and 0.2 ms of bookkeeping
-(benchmarks/bench_totals.py --breakdown: the finest model's 9 adjoint solves 0.44 -> 0.33 s).
+(benchmarks/bench_totals.py --breakdown: the finest model's 9 adjoint solves 0.44 -> 0.33 s);
+2.2 ms since the loop's own partials are applied without the zeros of their declared patterns
+and the beam solve is compiled (structures/sparse_lu.py).
 
 ``ReverseSweep.build`` returns None for a loop it does not cover (a subgroup with an iterative
 linear solver, src_indices, unit conversions or input scaling inside the loop, matrix-free

@@ -22,7 +22,7 @@ to that model). An OpenAeroStruct comparison runs only if ``import openaerostruc
 Coupled linear solver (``--solver``): 'lbgs' (the default of CouplingOptions: block Gauss-Seidel
 on the disciplines' own factorisations accelerated by GMRES, coupled_linear_solvers.LoopBlockGS:
 the loop's external-input products once per solve, not per sweep, array sweeps, 7 sweeps for the
-first response and 4-6 for the later ones, which reuse the earlier ones' Krylov vectors, none
+first response and 4-5 for the later ones, which reuse the earlier ones' Krylov vectors, none
 for a response whose seed is parallel to an earlier one's: lift and CL) or
 'direct' (one sparse LU of the assembled coupled Jacobian, reused by every solve; slower analyses
 on the 1800-box meshes because of the dense AIC block).
