@@ -68,8 +68,8 @@ def _transposed(subjac, n_rows, n_cols, to_phys):
 def _without_zeros(mat_t):
     """A sparse matrix without its stored zeros, if they are over a third of its entries (a copy:
     the loop's own partials are applied in every sweep). The transfers' partials are declared on
-    attachment windows widened by pattern_margin nodes, so about half of G's declared entries are
-    zero (209 k declared on the finest seed model)."""
+    attachment windows widened by pattern_margin nodes: on the finest seed model G has 31 858
+    nonzeros of 209 574 declared entries."""
     if not sp.issparse(mat_t) or np.count_nonzero(mat_t.data) > 2 * mat_t.nnz // 3:
         return mat_t
     mat_t = mat_t.copy()
