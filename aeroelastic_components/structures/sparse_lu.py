@@ -57,12 +57,10 @@ def _lower_unit_transposed_solve(indptr, indices, data, x):
 class SparseLU:
     """``solve(b, trans='N'|'T')`` of a square sparse matrix from its scipy SuperLU object ``lu``
     (the same factors). A 2-D b, or factors whose columns do not start (L) / end (U) on the
-    diagonal, go to SuperLU itself. ``U`` is SuperLU's, for pivot checks."""
+    diagonal, go to SuperLU itself."""
 
     def __init__(self, lu):
         self._lu = lu
-        self.shape = lu.shape
-        self.U = lu.U
         L, U = lu.L.tocsc(copy=True), lu.U.tocsc(copy=True)
         L.sort_indices()
         U.sort_indices()
