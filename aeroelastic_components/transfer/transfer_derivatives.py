@@ -173,10 +173,17 @@ class TransferDerivatives:
 
         self._entries = _complex_step_builds(x_aero0, x_struct0, real_blocks, perturbations, args)
         self._coords = np.array(aero_coords + struct_coords)
+
+    def _pass_range(self, wrt):
+        """(first, last + 1) of the passes w.r.t. wrt: the 3 aero ones first, then the beam's."""
+        return (0, 3) if wrt == "x_aero0" else (3, len(self._coords))
+
+    def _passes(self, wrt):
+        """[(Coo of the build's nonzero Im(G)/STEP, coordinate per row)] of the passes w.r.t. wrt."""
         start, rows, cols, vals = self._entries
-        builds = [Coo(rows[a:b], cols[a:b], vals[a:b]) for a, b in zip(start[:-1], start[1:])]
-        self.aero_passes = list(zip(builds[:3], aero_coords))
-        self.struct_passes = list(zip(builds[3:], struct_coords))
+        first, last = self._pass_range(wrt)
+        return [(Coo(rows[start[k]:start[k + 1]], cols[start[k]:start[k + 1]], vals[start[k]:start[k + 1]]),
+                 self._coords[k]) for k in range(first, last)]
 
     @staticmethod
     def _contract_u(passes, u, shape):
@@ -208,7 +215,7 @@ class TransferDerivatives:
         partials are linear in v, so after one build per geometry a new u or f costs one product.
         Raises RuntimeError if an entry falls outside the pattern.
         """
-        first, last = (0, 3) if wrt == "x_aero0" else (3, len(self._coords))
+        first, last = self._pass_range(wrt)
         m = pattern.mask
         place, col, val, outside = kron_map_entries(*self._entries, self._coords, first, last, of == "u_aero",
                                                     m.indptr.astype(np.int64), m.indices.astype(np.int64),
@@ -223,19 +230,19 @@ class TransferDerivatives:
     def d_u_aero_d_x_aero0(self, u_struct):
         """d(G u)/d x_aero0, CSR (3 n_points, 3 n_points)."""
         u = check_array(u_struct, "u_struct", (self.n_cols,))
-        return self._contract_u(self.aero_passes, u, (self.n_rows, self.n_rows))
+        return self._contract_u(self._passes("x_aero0"), u, (self.n_rows, self.n_rows))
 
     def d_u_aero_d_x_struct0(self, u_struct):
         """d(G u)/d x_struct0, CSR (3 n_points, 3 n_nodes)."""
         u = check_array(u_struct, "u_struct", (self.n_cols,))
-        return self._contract_u(self.struct_passes, u, (self.n_rows, self.n_cols // 2))
+        return self._contract_u(self._passes("x_struct0"), u, (self.n_rows, self.n_cols // 2))
 
     def d_f_struct_d_x_aero0(self, f_aero):
         """d(G^T f)/d x_aero0, CSR (6 n_nodes, 3 n_points)."""
         f = check_array(f_aero, "f_aero", (self.n_rows // 3, 3)).ravel()
-        return self._contract_f(self.aero_passes, f, (self.n_cols, self.n_rows))
+        return self._contract_f(self._passes("x_aero0"), f, (self.n_cols, self.n_rows))
 
     def d_f_struct_d_x_struct0(self, f_aero):
         """d(G^T f)/d x_struct0, CSR (6 n_nodes, 3 n_nodes)."""
         f = check_array(f_aero, "f_aero", (self.n_rows // 3, 3)).ravel()
-        return self._contract_f(self.struct_passes, f, (self.n_cols, self.n_cols // 2))
+        return self._contract_f(self._passes("x_struct0"), f, (self.n_cols, self.n_cols // 2))
