@@ -308,10 +308,12 @@ class SurfaceAttachment:
     choice: AttachmentChoice
 
 
-def attachment_choice(p, x_seg, name, method, spline_options):
-    """AttachmentChoice of the points p (m, 3) on the segment nodes x_seg (N, 3), from their real parts."""
+def attachment_choice(p, x_seg, name, method, spline_options, frame=None):
+    """AttachmentChoice of the points p (m, 3) on the segment nodes x_seg (N, 3), from their real
+    parts; frame: the SegmentFrame of the real nodes if already made (None: made here)."""
     pr, xr = p.real, x_seg.real
-    frame = segment_frame(xr, name)                      # (checks the segment)
+    if frame is None:
+        frame = segment_frame(xr, name)                  # (checks the segment)
     a, low, high = projection_choice(pr, xr, frame)
     s_p = _dot(pr - frame.x0, frame.e_s)
     i = _interval(s_p, frame.s_nodes)
@@ -335,11 +337,12 @@ def surface_block(p, x_seg, name, method, spline_options, choice=None):
     by attachment_kernel.attachment_values in the coordinates' own dtype.
     Returns SurfaceAttachment (COO in local numbering: rows 3 m, cols 6 N).
     """
-    c = choice if choice is not None else attachment_choice(p, x_seg, name, method, spline_options)
     dtype = np.result_type(p, x_seg)
     spline = method != "rigid_link"
     x_seg = np.ascontiguousarray(x_seg, dtype)
     frame = segment_frame(x_seg, name)
+    c = choice if choice is not None else attachment_choice(
+        p, x_seg, name, method, spline_options, None if np.iscomplexobj(x_seg) else frame)
     exn = frame.exn
     link, out, hb, ht, c_p = attachment_values(np.ascontiguousarray(p, dtype), x_seg, frame.x0, frame.e_s,
                                                frame.e_c, frame.n, frame.s_nodes, exn,
