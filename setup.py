@@ -32,7 +32,7 @@ setup(
         "mpi": ["mpi4py", "petsc4py==3.18.5"],
     },
     entry_points={
-        "console_scripts": ["aeroelastic = aeroelastic_components.cli:main"],
+        "console_scripts": ["aeroelastic = aeroelastic_components.app.cli:main"],
         # OpenMDAO plugin registration (openmdao list_installed)
         "openmdao_component": [
             "beamsolver = aeroelastic_components.structures.beam_solver_comp:BeamSolver",
@@ -50,13 +50,13 @@ setup(
             "displacementtransfer = aeroelastic_components.transfer.displacement_transfer:DisplacementTransfer",
             "loadtransfer = aeroelastic_components.transfer.load_transfer:LoadTransfer",
             "winggeometry = aeroelastic_components.geometry.wing_geometry:WingGeometry",
-            "flightconditions = aeroelastic_components.flight_conditions:FlightConditions",
+            "flightconditions = aeroelastic_components.common.flight_conditions:FlightConditions",
         ],
         "openmdao_group": [
             "vortexlatticeanalysis = aeroelastic_components.aerodynamics.vortex_lattice_analysis:VortexLatticeAnalysis",
-            "aeroelasticcoupling = aeroelastic_components.coupled:AeroelasticCoupling",
-            "staticaeroelasticpoint = aeroelastic_components.coupled:StaticAeroelasticPoint",
-            "staticaeroelasticmodel = aeroelastic_components.static_model:StaticAeroelasticModel",
+            "aeroelasticcoupling = aeroelastic_components.coupling.coupled:AeroelasticCoupling",
+            "staticaeroelasticpoint = aeroelastic_components.coupling.coupled:StaticAeroelasticPoint",
+            "staticaeroelasticmodel = aeroelastic_components.coupling.static_model:StaticAeroelasticModel",
         ],
     },
 )

@@ -1,2 +1,44 @@
-"""Static aeroelastic analysis and optimisation of wings with folding winglets, as an OpenMDAO plugin."""
+"""Static aeroelastic analysis and optimisation of wings with folding winglets, as an OpenMDAO plugin.
+
+The public API (imported on first use, so that ``import aeroelastic_components.structures`` stays
+light):
+
+- model files: ``load_model``, ``ModelFileError``
+- the model: ``ModelDefinition``, ``FlightPoint``, ``CouplingOptions``, ``build_problem``,
+  ``set_flight_points``, ``StaticAeroelasticModel``, ``StaticAeroelasticPoint``, ``AeroelasticCoupling``
+- one analysis with its summary: ``run_static``, ``format_summary``
+- SOL 144 extras: ``divergence_pressure``, ``lift_slope_ratio``
+- the paper study: ``run_paper_cases``
+- DOE sweeps: ``run_sweep``, ``build_doe_problem``; their report: ``write_report``
+"""
+import importlib
+
 __version__ = "0.1.0"
+
+_PUBLIC = {
+    "load_model": "app.model_file", "ModelFileError": "app.model_file",
+    "ModelDefinition": "coupling.static_model", "FlightPoint": "coupling.static_model",
+    "build_problem": "coupling.static_model", "set_flight_points": "coupling.static_model",
+    "StaticAeroelasticModel": "coupling.static_model",
+    "CouplingOptions": "coupling.coupled", "StaticAeroelasticPoint": "coupling.coupled",
+    "AeroelasticCoupling": "coupling.coupled",
+    "run_static": "app.analysis", "format_summary": "app.analysis",
+    "divergence_pressure": "stability.static_aeroelastic", "lift_slope_ratio": "stability.static_aeroelastic",
+    "run_paper_cases": "app.paper_cases",
+    "run_sweep": "app.doe_driver", "build_doe_problem": "app.doe_driver",
+    "write_report": "app.doe_report",
+}
+__all__ = sorted(_PUBLIC)
+
+
+def __getattr__(name):
+    """PEP 562: import the public name's module on first access."""
+    if name not in _PUBLIC:
+        raise AttributeError(f"module 'aeroelastic_components' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"aeroelastic_components.{_PUBLIC[name]}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

@@ -1,6 +1,6 @@
 """``python -m aeroelastic_components`` runs the ``aeroelastic`` command line."""
 import sys
 
-from aeroelastic_components.cli import main
+from aeroelastic_components.app.cli import main
 
 sys.exit(main())

@@ -14,7 +14,7 @@ import tracemalloc
 import numpy as np
 import scipy.linalg
 
-from aeroelastic_components.layout import AeroLayout, AeroSurface
+from aeroelastic_components.common.layout import AeroLayout, AeroSurface
 from aeroelastic_components.aerodynamics.box_geometry import box_corner_indices
 from aeroelastic_components.aerodynamics import vortex_kernels as vk
 from aeroelastic_components.aerodynamics.lattice import (validate_aero_mesh, influence_matrix, factorize_aic,

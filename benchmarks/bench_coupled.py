@@ -17,12 +17,12 @@ import time
 import tracemalloc
 from pathlib import Path
 
-from aeroelastic_components.analysis import newton_iterations
-from aeroelastic_components.model_file import load_model
-from aeroelastic_components.paper_cases import (MODELS_DIR, model_definition, nastran_seconds, seed_cases,
+from aeroelastic_components.app.analysis import newton_iterations
+from aeroelastic_components.app.model_file import load_model
+from aeroelastic_components.app.paper_cases import (MODELS_DIR, model_definition, nastran_seconds, seed_cases,
                                                 seed_models)
 from aeroelastic_components.presets.atr72 import BOX_MESHES
-from aeroelastic_components.static_model import ModelDefinition, build_problem, set_flight_points
+from aeroelastic_components.coupling.static_model import ModelDefinition, build_problem, set_flight_points
 
 
 def one_model(d, point, repeat):

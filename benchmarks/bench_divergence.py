@@ -16,8 +16,8 @@ import tracemalloc
 
 from aeroelastic_components.geometry.planform import BeamMesh
 from aeroelastic_components.presets.atr72 import ELEMENT_SIZES_M, atr72_wing, atr72_winglet, load_seed
-from aeroelastic_components.static_aeroelastic import StaticAeroelasticOperators
-from aeroelastic_components.static_model import ModelDefinition
+from aeroelastic_components.stability.static_aeroelastic import StaticAeroelasticOperators
+from aeroelastic_components.coupling.static_model import ModelDefinition
 
 N_RUNS = 3
 MACH = 0.4

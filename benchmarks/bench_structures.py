@@ -11,7 +11,7 @@ import tracemalloc
 
 import numpy as np
 
-from aeroelastic_components.layout import BeamLayout, BeamSegment
+from aeroelastic_components.common.layout import BeamLayout, BeamSegment
 from aeroelastic_components.structures import AL2024, BeamModel, SECTION_KEYS, wingbox_section
 
 N_RUNS = 7

@@ -40,10 +40,10 @@ import time
 import numpy as np
 import openmdao.api as om
 
-from aeroelastic_components.coupled import CouplingOptions
+from aeroelastic_components.coupling.coupled import CouplingOptions
 from aeroelastic_components.geometry.planform import BeamMesh
 from aeroelastic_components.presets.atr72 import ELEMENT_SIZES_M, atr72_wing, atr72_winglet
-from aeroelastic_components.static_model import FlightPoint, ModelDefinition, StaticAeroelasticModel, set_flight_points
+from aeroelastic_components.coupling.static_model import FlightPoint, ModelDefinition, StaticAeroelasticModel, set_flight_points
 
 N_RUNS = 3
 CASE3 = FlightPoint("case3", alpha_deg=8.0, mach=0.4, q=11348.4)

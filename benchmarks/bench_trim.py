@@ -20,8 +20,8 @@ import sys
 import numpy as np
 
 import bench_totals
-from aeroelastic_components.coupled_linear_solvers import RefinedDirectSolver
-from aeroelastic_components.static_model import FlightPoint
+from aeroelastic_components.solvers.coupled_linear_solvers import RefinedDirectSolver
+from aeroelastic_components.coupling.static_model import FlightPoint
 from bench_totals import N_RUNS
 
 LIFT_TARGET = 23000.0 * 9.80665 / 2.0

@@ -33,10 +33,10 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
-from aeroelastic_components.coupled import CouplingOptions
+from aeroelastic_components.coupling.coupled import CouplingOptions
 from aeroelastic_components.geometry.planform import BeamMesh
 from aeroelastic_components.presets.atr72 import atr72_wing, atr72_winglet
-from aeroelastic_components.static_model import (FlightPoint, ModelDefinition, StaticAeroelasticModel, WingBoxSizing,
+from aeroelastic_components.coupling.static_model import (FlightPoint, ModelDefinition, StaticAeroelasticModel, WingBoxSizing,
                                                  set_flight_points)
 from aeroelastic_components.structures import AL2024, Material
 

@@ -26,10 +26,10 @@ from dataclasses import replace
 import numpy as np
 import openmdao.api as om
 
-from aeroelastic_components.coupled import CouplingOptions
+from aeroelastic_components.coupling.coupled import CouplingOptions
 from aeroelastic_components.geometry.planform import BeamMesh
 from aeroelastic_components.presets.atr72 import atr72_wing, atr72_winglet
-from aeroelastic_components.static_model import FlightPoint, ModelDefinition, StaticAeroelasticModel, set_flight_points
+from aeroelastic_components.coupling.static_model import FlightPoint, ModelDefinition, StaticAeroelasticModel, set_flight_points
 from aeroelastic_components.structures import (AL2024, BeamInternalLoads, BeamSolver, BeamStress, Material,
                                                StressKS)
 from aeroelastic_components.structures.beam_element import PROP_ORDER

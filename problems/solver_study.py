@@ -33,11 +33,11 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
-from aeroelastic_components.coupled import CouplingOptions
-from aeroelastic_components.model_file import load_model
-from aeroelastic_components.paper_cases import model_definition
-from aeroelastic_components.static_aeroelastic import divergence_pressure
-from aeroelastic_components.static_model import FlightPoint, ModelDefinition, build_problem
+from aeroelastic_components.coupling.coupled import CouplingOptions
+from aeroelastic_components.app.model_file import load_model
+from aeroelastic_components.app.paper_cases import model_definition
+from aeroelastic_components.stability.static_aeroelastic import divergence_pressure
+from aeroelastic_components.coupling.static_model import FlightPoint, ModelDefinition, build_problem
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"
 DEFAULT_MODEL = MODELS_DIR / "atr72_wingbox.toml"

@@ -2,8 +2,8 @@
 import numpy as np
 import openmdao.api as om
 
-from aeroelastic_components.csr_partial import CsrPartial
-from aeroelastic_components.layout import AeroLayout
+from aeroelastic_components.common.csr_partial import CsrPartial
+from aeroelastic_components.common.layout import AeroLayout
 from .box_geometry import box_corner_indices, box_geometry, width_gradient, area_gradient
 from .normal_force_loads import nodal_forces, nodal_force_partials, nodal_force_patterns
 from .sparse_pattern import SummedPattern

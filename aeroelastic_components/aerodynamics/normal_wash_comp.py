@@ -2,8 +2,8 @@
 import numpy as np
 import openmdao.api as om
 
-from aeroelastic_components.csr_partial import CsrPartial
-from aeroelastic_components.layout import AeroLayout
+from aeroelastic_components.common.csr_partial import CsrPartial
+from aeroelastic_components.common.layout import AeroLayout
 from .box_geometry import box_corner_indices, box_geometry, normal_jacobian, normal_jacobian_action_derivative
 from .lattice import freestream_direction, check_finite, _rows_cols_box_to_points
 

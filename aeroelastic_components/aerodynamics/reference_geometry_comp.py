@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 
-from aeroelastic_components.layout import AeroLayout
+from aeroelastic_components.common.layout import AeroLayout
 from .box_geometry import box_corner_indices
 
 

@@ -1,7 +1,7 @@
 """VortexLatticeAnalysis: the aerodynamic group the coupled (Newton) model plugs in."""
 import openmdao.api as om
 
-from aeroelastic_components.layout import AeroLayout
+from aeroelastic_components.common.layout import AeroLayout
 from .deformed_points_comp import DeformedAeroPoints
 from .normal_wash_comp import NormalWash
 from .vortex_lattice_solver import VortexLatticeSolver

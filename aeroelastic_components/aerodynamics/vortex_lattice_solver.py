@@ -3,7 +3,7 @@ import numpy as np
 import scipy.linalg
 import openmdao.api as om
 
-from aeroelastic_components.layout import AeroLayout
+from aeroelastic_components.common.layout import AeroLayout
 from .box_geometry import box_corner_indices, box_geometry, normal_jacobian, WEIGHTS_C
 from .lattice import (check_mach, dsigma_dmach, check_finite, validate_aero_mesh, influence_matrix,
                       factorize_aic)

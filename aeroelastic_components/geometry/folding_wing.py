@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..layout import AeroLayout, AeroSurface, BeamLayout, BeamSegment
+from ..common.layout import AeroLayout, AeroSurface, BeamLayout, BeamSegment
 from .planform import BeamMesh, WingletPlanform, WingPlanform, check_cant, check_twist
 
 DEG = np.pi / 180.0

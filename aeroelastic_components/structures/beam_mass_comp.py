@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 
-from ..layout import BeamLayout
+from ..common.layout import BeamLayout
 from .mass import beam_mass
 from .material import AL2024, Material
 

@@ -2,8 +2,8 @@
 import numpy as np
 import openmdao.api as om
 
-from aeroelastic_components.csr_partial import CsrPartial
-from ..layout import BeamLayout
+from aeroelastic_components.common.csr_partial import CsrPartial
+from ..common.layout import BeamLayout
 from .beam_element import PROP_ORDER
 from .beam_model import BeamModel, SparsePattern
 from .material import AL2024, Material

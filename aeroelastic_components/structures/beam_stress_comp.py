@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 
-from ..csr_partial import CsrPartial
+from ..common.csr_partial import CsrPartial
 from .stress import point_stresses, von_mises
 
 REC_KEYS = ("rec_y", "rec_z", "rec_tau_T", "rec_tau_Vy", "rec_tau_Vz")

@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 
-from ..layout import BeamLayout
+from ..common.layout import BeamLayout
 
 
 def _magnitude(v):

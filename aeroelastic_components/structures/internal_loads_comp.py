@@ -2,8 +2,8 @@
 import numpy as np
 import openmdao.api as om
 
-from ..csr_partial import CsrPartial
-from ..layout import BeamLayout
+from ..common.csr_partial import CsrPartial
+from ..common.layout import BeamLayout
 from .beam_element import PROP_ORDER, end_transfer, matvec, rmatvec
 from .beam_model import BeamModel, SparsePattern
 from .beam_solver_comp import PROP_DESC, PROP_UNITS

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from aeroelastic_components.csr_partial import CsrPartial
+from aeroelastic_components.common.csr_partial import CsrPartial
 from aeroelastic_components.transfer.transfer_derivatives import TransferDerivatives
 from aeroelastic_components.transfer.transfer_matrix import transfer_matrix
 

@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 
-from aeroelastic_components.layout import AeroLayout, BeamLayout
+from aeroelastic_components.common.layout import AeroLayout, BeamLayout
 from aeroelastic_components.transfer.transfer_cache import TransferCache, partial_patterns
 from aeroelastic_components.transfer.transfer_matrix import (
     METHODS, BeamSplineOptions, check_array, check_layouts, transfer_matrix)

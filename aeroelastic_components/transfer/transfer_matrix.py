@@ -5,7 +5,7 @@
 
 so the aerodynamic forces and the structural loads do the same virtual work (seed
 eq. 11) by construction. G is a scipy.sparse CSR matrix of shape
-(3 n_points, 6 n_nodes) in the layouts of ``aeroelastic_components.layout``.
+(3 n_points, 6 n_nodes) in the layouts of ``aeroelastic_components.common.layout``.
 Each aero surface is attached only to the beam segment of the same name.
 
 Two methods
@@ -52,7 +52,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from aeroelastic_components.layout import AeroLayout, BeamLayout
+from aeroelastic_components.common.layout import AeroLayout, BeamLayout
 from aeroelastic_components.transfer.attachment_kernel import attachment_values, spline_frame
 
 METHODS = ("rigid_link", "beam_spline")

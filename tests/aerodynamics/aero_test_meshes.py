@@ -5,7 +5,7 @@ j spanwise root -> tip, surfaces concatenated.
 """
 import numpy as np
 
-from aeroelastic_components.layout import AeroLayout, AeroSurface
+from aeroelastic_components.common.layout import AeroLayout, AeroSurface
 
 
 def spacing(n, kind="uniform"):

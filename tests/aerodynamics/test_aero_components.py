@@ -6,8 +6,8 @@ import scipy.linalg
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 from aeroelastic_components.aerodynamics import VortexLatticeAnalysis, linear_operators, validate_aero_mesh
-from aeroelastic_components.layout import AeroLayout, AeroSurface
-from aero_test_meshes import wing_and_winglet
+from aeroelastic_components.common.layout import AeroLayout, AeroSurface
+from tests.aerodynamics.aero_test_meshes import wing_and_winglet
 
 
 def small_mesh(cant=45.0):

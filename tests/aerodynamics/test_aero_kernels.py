@@ -7,7 +7,7 @@ from aeroelastic_components.aerodynamics import vortex_kernels as vk
 from aeroelastic_components.aerodynamics.reference_kernels import aic_matrix_reference
 from aeroelastic_components.aerodynamics.box_geometry import box_corner_indices, box_geometry
 from aeroelastic_components.aerodynamics.lattice import influence_matrix
-from aero_test_meshes import wing_and_winglet
+from tests.aerodynamics.aero_test_meshes import wing_and_winglet
 
 EX = np.array([1.0, 0.0, 0.0])
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from aeroelastic_components.aerodynamics.lattice import solve_vlm
-from aero_test_meshes import wing_and_winglet, mirrored_full_span, elliptic_wing
-from aeroelastic_components.layout import AeroLayout, AeroSurface
+from tests.aerodynamics.aero_test_meshes import wing_and_winglet, mirrored_full_span, elliptic_wing
+from aeroelastic_components.common.layout import AeroLayout, AeroSurface
 
 A1 = np.deg2rad(1.0)
 

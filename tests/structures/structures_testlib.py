@@ -1,7 +1,7 @@
 """Shared builders for the structures tests (layouts, frames, sections)."""
 import numpy as np
 
-from aeroelastic_components.layout import BeamLayout, BeamSegment
+from aeroelastic_components.common.layout import BeamLayout, BeamSegment
 from aeroelastic_components.structures.section import BeamSection
 
 SEC = dict(A=0.012, I1=4.0e-5, I2=1.2e-5, I12=0.0, J=2.5e-5, shear_area_1=0.005, shear_area_2=0.004)

@@ -4,7 +4,7 @@ import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
 from aeroelastic_components.structures import AL2024, BeamModel
-from structures_testlib import SEC, straight_beam, tip_load, uniform, wing_winglet
+from tests.structures.structures_testlib import SEC, straight_beam, tip_load, uniform, wing_winglet
 
 E, G = AL2024.E, AL2024.G
 SPAN, WL = 13.5, 1.5

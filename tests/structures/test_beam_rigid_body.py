@@ -5,7 +5,7 @@ import scipy.linalg as sla
 from openmdao.utils.assert_utils import assert_near_equal
 
 from aeroelastic_components.structures import AL2024, BeamModel
-from structures_testlib import uniform, wing_winglet
+from tests.structures.structures_testlib import uniform, wing_winglet
 
 H = np.array([1.0, 0.0, 0.0])
 

@@ -7,7 +7,7 @@ from openmdao.utils.assert_utils import assert_check_totals, assert_near_equal
 from aeroelastic_components.structures import (AL2024, BeamInternalLoads, BeamMass, BeamModel, BeamSolver,
                                                BeamStress, SECTION_KEYS, StressKS, WingBoxSection,
                                                wingbox_section)
-from structures_testlib import wing_winglet
+from tests.structures.structures_testlib import wing_winglet
 
 PROPS = list(SECTION_KEYS)
 REC = ["rec_y", "rec_z", "rec_tau_T", "rec_tau_Vy", "rec_tau_Vz"]

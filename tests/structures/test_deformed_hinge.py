@@ -4,7 +4,7 @@ import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
-from aeroelastic_components.layout import BeamLayout, BeamSegment
+from aeroelastic_components.common.layout import BeamLayout, BeamSegment
 from aeroelastic_components.structures.deformed_hinge_comp import DeformedHinge
 
 

@@ -3,9 +3,9 @@ import numpy as np
 import openmdao.api as om
 import pytest
 
-from aeroelastic_components.layout import BeamLayout, BeamSegment
+from aeroelastic_components.common.layout import BeamLayout, BeamSegment
 from aeroelastic_components.structures import AL2024, BeamModel, BeamSolver, Material, wingbox_section
-from structures_testlib import SEC, straight_beam, tip_load, uniform, wing_winglet
+from tests.structures.structures_testlib import SEC, straight_beam, tip_load, uniform, wing_winglet
 
 
 @pytest.mark.parametrize("key", ["E", "G", "rho", "yield_stress"])

@@ -6,7 +6,7 @@ from openmdao.utils.assert_utils import assert_check_partials
 
 from aeroelastic_components.structures import (BeamInternalLoads, BeamMass, BeamSolver, BeamStress, StressKS,
                                                WingBoxSection)
-from structures_testlib import wing_winglet
+from tests.structures.structures_testlib import wing_winglet
 
 
 def _frame():

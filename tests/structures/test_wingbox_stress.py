@@ -6,7 +6,7 @@ from openmdao.utils.assert_utils import assert_near_equal
 from aeroelastic_components.structures import AL2024, BeamModel, wingbox_section
 from aeroelastic_components.structures.mass import beam_mass
 from aeroelastic_components.structures.stress import ks_max, point_stresses, von_mises
-from structures_testlib import straight_beam, tip_load, uniform, wing_winglet
+from tests.structures.structures_testlib import straight_beam, tip_load, uniform, wing_winglet
 
 
 def box(c=2.0, tc=0.15, ts=0.004, tw=0.008, xf=0.15, xr=0.65):

@@ -9,7 +9,7 @@ import pytest
 from scipy.interpolate import CubicSpline
 
 from aeroelastic_components.transfer import BeamSplineOptions, transfer_matrix
-from transfer_meshes import make_wing_winglet
+from tests.transfer.transfer_meshes import make_wing_winglet
 
 
 def frame(xs, seg):

@@ -3,10 +3,10 @@ import numpy as np
 import openmdao.api as om
 import pytest
 
-from aeroelastic_components.layout import AeroLayout, AeroSurface
+from aeroelastic_components.common.layout import AeroLayout, AeroSurface
 from aeroelastic_components.transfer import (BeamSplineOptions, DisplacementTransfer, LoadTransfer,
                                              displacement_transfer, load_transfer, transfer_matrix)
-from transfer_meshes import make_wing_winglet
+from tests.transfer.transfer_meshes import make_wing_winglet
 
 
 @pytest.fixture

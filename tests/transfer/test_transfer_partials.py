@@ -11,7 +11,7 @@ import pytest
 from openmdao.utils.assert_utils import assert_check_partials
 
 from aeroelastic_components.transfer import BeamSplineOptions, DisplacementTransfer, LoadTransfer
-from transfer_meshes import make_wing_winglet
+from tests.transfer.transfer_meshes import make_wing_winglet
 
 
 def build(method, options, with_reference, force_scale=1e3, **mesh):

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from aeroelastic_components.transfer import METHODS, BeamSplineOptions, transfer_matrix
-from transfer_meshes import make_wing_winglet, rigid_body_displacement
+from tests.transfer.transfer_meshes import make_wing_winglet, rigid_body_displacement
 
 OPTIONS = [BeamSplineOptions(), BeamSplineOptions(dz=0.3, dthx=0.1, dthy=0.5, dtor=2.0),
            BeamSplineOptions(dthx=-1.0)]

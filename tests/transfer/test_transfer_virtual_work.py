@@ -7,7 +7,7 @@ import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
 from aeroelastic_components.transfer import METHODS, BeamSplineOptions, DisplacementTransfer, LoadTransfer
-from transfer_meshes import make_wing_winglet
+from tests.transfer.transfer_meshes import make_wing_winglet
 
 
 @pytest.mark.parametrize("method", METHODS)

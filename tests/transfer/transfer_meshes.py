@@ -1,11 +1,11 @@
 """Private test meshes for the transfers: a flat tapered wing + a winglet canted about a
-streamwise fold line at the tip, in the shared layouts (aeroelastic_components.layout).
+streamwise fold line at the tip, in the shared layouts (aeroelastic_components.common.layout).
 
 Independent of the geometry package on purpose (the transfers are tested on their own).
 """
 import numpy as np
 
-from aeroelastic_components.layout import AeroLayout, AeroSurface, BeamLayout, BeamSegment
+from aeroelastic_components.common.layout import AeroLayout, AeroSurface, BeamLayout, BeamSegment
 
 
 def _rot_x(points, y_fold, cant_deg):

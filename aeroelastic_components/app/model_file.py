@@ -1,0 +1,249 @@
+"""Model files: one TOML (or JSON) file describes everything an analysis needs.
+
+    [wing]       semi_span, root_chord, tip_chord, le_sweep_deg, dihedral_deg, twist_deg (list,
+                 root -> tip), chordwise_boxes, spanwise_boxes, elastic_axis, thickness_to_chord
+    [winglet]    optional: span, root_chord, tip_chord, le_sweep_deg, cant_deg, twist_deg, toe_deg,
+                 chordwise_boxes, spanwise_boxes, hinge_stiffness (N m/rad or "locked"),
+                 thickness_to_chord, twist_mode ("incidence" | "twisting", geometry.planform)
+    [structure]  section ("paper" | "wingbox" | "explicit"), material ("al2024" or a table of
+                 E, G, nu, rho, yield_stress), element_size (m) or elements = {wing = n, winglet = n},
+                 wingbox parameters (front_spar, rear_spar, skin_thickness and spar_thickness as
+                 [root, tip] of the wing in m, winglet_skin_thickness, winglet_spar_thickness),
+                 [structure.wing] / [structure.winglet] tables of A, I1, I2, I12, J, shear_area_1,
+                 shear_area_2 for "explicit"
+    [flight]     mach, altitude (m) or q (Pa), alpha_deg, lift (N, half model, optional: alpha is then
+                 trimmed to it, as SOL 144's TRIM, with alpha_deg its start)
+    [options]    coupling ("linear" | "nonlinear"), transfer ("rigid_link" | "beam_spline"),
+                 symmetric (true), s_ref (m^2), safety_factor
+
+Every key is checked: an unknown key or a value out of its range raises ``ModelFileError``
+(a ValueError) that names the key as ``section.key`` and the allowed range.
+"""
+import json
+import math
+import tomllib
+from pathlib import Path
+
+from aeroelastic_components.common.flight_conditions import ALPHA_RANGE_DEG
+
+
+class ModelFileError(ValueError):
+    """A model file key is unknown, missing, of the wrong type or out of range."""
+
+
+def _number(lo=-math.inf, hi=math.inf, lo_open=False, hi_open=False):
+    def check(key, v):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ModelFileError(f"{key} must be a finite number, got {v!r}")
+        if (v < lo or (lo_open and v == lo)) or (v > hi or (hi_open and v == hi)):
+            lb = "(" if lo_open else "["
+            rb = ")" if hi_open else "]"
+            raise ModelFileError(f"{key} must lie in {lb}{lo}, {hi}{rb}, got {v!r}")
+        return float(v)
+    return check
+
+
+def _integer(lo=1, hi=10000):
+    def check(key, v):
+        if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+            raise ModelFileError(f"{key} must be an integer in [{lo}, {hi}], got {v!r}")
+        return v
+    return check
+
+
+def _choice(*options):
+    def check(key, v):
+        if v not in options:
+            raise ModelFileError(f"{key} must be one of {list(options)}, got {v!r}")
+        return v
+    return check
+
+
+def _boolean(key, v):
+    if not isinstance(v, bool):
+        raise ModelFileError(f"{key} must be true or false, got {v!r}")
+    return v
+
+
+def _number_list(lo, hi, max_len=None):
+    one = _number(lo, hi)
+
+    def check(key, v):
+        values = v if isinstance(v, list) else [v]
+        if not values or (max_len is not None and len(values) > max_len):
+            raise ModelFileError(f"{key} must hold 1 to {max_len or 'any number of'} numbers, got {v!r}")
+        return [one(f"{key}[{i}]", x) for i, x in enumerate(values)]
+    return check
+
+
+def _hinge_stiffness(key, v):
+    if v == "locked":
+        return math.inf
+    return _number(0.0, math.inf, lo_open=True, hi_open=True)(key, v)
+
+
+_POSITIVE = _number(0.0, lo_open=True)
+_LENGTH = _number(0.0, 1000.0, lo_open=True)
+_THICKNESS = _number(0.0, 0.5, lo_open=True)
+
+_MATERIAL = {
+    "E": (_POSITIVE, None), "G": (_POSITIVE, None), "nu": (_number(-1.0, 0.5, True, True), 0.33),
+    "rho": (_POSITIVE, None), "yield_stress": (_POSITIVE, None),
+}
+_SECTION = {k: (_POSITIVE, None) for k in ("A", "I1", "I2", "J", "shear_area_1", "shear_area_2")}
+_SECTION["I12"] = (_number(), 0.0)
+
+SCHEMA = {
+    "wing": {
+        "semi_span": (_LENGTH, None), "root_chord": (_LENGTH, None), "tip_chord": (_LENGTH, None),
+        "le_sweep_deg": (_number(-60.0, 60.0), 0.0), "dihedral_deg": (_number(-30.0, 30.0), 0.0),
+        "twist_deg": (_number_list(-30.0, 30.0), [0.0]),
+        "chordwise_boxes": (_integer(1, 200), 10), "spanwise_boxes": (_integer(1, 2000), 60),
+        "elastic_axis": (_number(0.0, 1.0, True, True), 0.4),
+        "thickness_to_chord": (_number(0.01, 0.4), 0.15),
+    },
+    "winglet": {
+        "span": (_LENGTH, None), "root_chord": (_LENGTH, None), "tip_chord": (_LENGTH, None),
+        "le_sweep_deg": (_number(-60.0, 60.0), 0.0), "cant_deg": (_number(-30.0, 150.0), 0.0),
+        "twist_deg": (_number(-30.0, 30.0), 0.0), "toe_deg": (_number(-30.0, 30.0), 0.0),
+        "chordwise_boxes": (_integer(1, 200), 10), "spanwise_boxes": (_integer(1, 2000), 20),
+        "hinge_stiffness": (_hinge_stiffness, math.inf),
+        "thickness_to_chord": (_number(0.01, 0.4), 0.12),
+        "twist_mode": (_choice("incidence", "twisting"), "incidence"),
+    },
+    "structure": {
+        "section": (_choice("paper", "wingbox", "explicit"), "wingbox"),
+        "material": (None, "al2024"),            # checked by _material
+        "element_size": (_number(1e-4, 100.0), None),
+        "elements": (None, None),                # checked by _elements
+        "front_spar": (_number(0.0, 1.0, True, True), 0.15),
+        "rear_spar": (_number(0.0, 1.0, True, True), 0.60),
+        "skin_thickness": (_number_list(1e-4, 0.5, 2), None),     # [root, tip] of the wing (m), or one value
+        "spar_thickness": (_number_list(1e-4, 0.5, 2), None),
+        "winglet_skin_thickness": (_THICKNESS, None),
+        "winglet_spar_thickness": (_THICKNESS, None),
+        "wing": (None, None), "winglet": (None, None),   # explicit section tables
+    },
+    "flight": {
+        "mach": (_number(0.0, 0.95, hi_open=True), 0.4),
+        "altitude": (_number(0.0, 20000.0), None),
+        "q": (_number(0.0, 1e7, lo_open=True), None),
+        "alpha_deg": (_number(*ALPHA_RANGE_DEG), 3.0),
+        "lift": (_number(-1e8, 1e8), None),
+    },
+    "options": {
+        "coupling": (_choice("linear", "nonlinear"), "linear"),
+        "transfer": (_choice("rigid_link", "beam_spline"), "beam_spline"),
+        "symmetric": (_boolean, True),
+        "s_ref": (_number(0.0, 1e5, lo_open=True), None),
+        "safety_factor": (_number(1.0, 10.0), 1.5),
+    },
+}
+REQUIRED = {"wing": ("semi_span", "root_chord", "tip_chord"),
+            "winglet": ("span", "root_chord", "tip_chord")}
+
+
+def _table(section, schema, raw):
+    if not isinstance(raw, dict):
+        raise ModelFileError(f"[{section}] must be a table, got {raw!r}")
+    unknown = sorted(set(raw) - set(schema))
+    if unknown:
+        raise ModelFileError(f"unknown key {section}.{unknown[0]}; allowed keys in [{section}] are "
+                             f"{sorted(schema)}")
+    out = {}
+    for key, (check, default) in schema.items():
+        name = f"{section}.{key}"
+        if key in raw:
+            out[key] = check(name, raw[key]) if check is not None else raw[key]
+        elif key in REQUIRED.get(section, ()):
+            raise ModelFileError(f"missing key {name} (required)")
+        else:
+            out[key] = default
+    return out
+
+
+def _material(raw):
+    if isinstance(raw, str):
+        if raw.lower() != "al2024":
+            raise ModelFileError(f"structure.material must be 'al2024' or a table of {sorted(_MATERIAL)}, "
+                                 f"got {raw!r}")
+        return "al2024"
+    mat = _table("structure.material", _MATERIAL, raw)
+    missing = [k for k, v in mat.items() if v is None]
+    if missing:
+        raise ModelFileError(f"missing key structure.material.{missing[0]} (required in a material table)")
+    return mat
+
+
+def _elements(raw, has_winglet):
+    if raw is None:
+        return None
+    surfaces = ("wing", "winglet") if has_winglet else ("wing",)
+    if not isinstance(raw, dict):
+        raise ModelFileError(f"structure.elements must be a table {{wing = n, winglet = n}}, got {raw!r}")
+    out = _table("structure.elements", {s: (_integer(1, 100000), None) for s in surfaces}, raw)
+    missing = [k for k, v in out.items() if v is None]
+    if missing:
+        raise ModelFileError(f"missing key structure.elements.{missing[0]}")
+    return out
+
+
+def parse_model(data, source="model"):
+    """Check a model given as nested dicts (the parsed TOML/JSON) and fill in defaults.
+
+    Returns a dict with the sections ``wing``, ``winglet`` (None for a plain wing),
+    ``structure``, ``flight`` and ``options``; raises ``ModelFileError`` naming the key.
+    """
+    if not isinstance(data, dict):
+        raise ModelFileError(f"{source}: the model must be a table of sections")
+    unknown = sorted(set(data) - set(SCHEMA))
+    if unknown:
+        raise ModelFileError(f"unknown section [{unknown[0]}]; allowed sections are {sorted(SCHEMA)}")
+    if "wing" not in data:
+        raise ModelFileError("missing section [wing] (required)")
+    model = {"wing": _table("wing", SCHEMA["wing"], data["wing"]),
+             "winglet": _table("winglet", SCHEMA["winglet"], data["winglet"]) if "winglet" in data else None}
+    for section in ("structure", "flight", "options"):
+        model[section] = _table(section, SCHEMA[section], data.get(section, {}))
+    st = model["structure"]
+    st["material"] = _material(st["material"])
+    st["elements"] = _elements(st["elements"], model["winglet"] is not None)
+    if st["element_size"] is not None and st["elements"] is not None:
+        raise ModelFileError("structure.element_size and structure.elements exclude each other: give one")
+    if st["element_size"] is None and st["elements"] is None:
+        st["element_size"] = 0.025
+    if st["front_spar"] >= st["rear_spar"]:
+        raise ModelFileError(f"structure.front_spar ({st['front_spar']}) must lie ahead of "
+                             f"structure.rear_spar ({st['rear_spar']})")
+    for surf in ("wing", "winglet"):
+        table = st[surf]
+        if table is None:
+            if st["section"] == "explicit" and (surf == "wing" or model["winglet"] is not None):
+                raise ModelFileError(f"missing table [structure.{surf}] (required with section = 'explicit')")
+            continue
+        if st["section"] != "explicit":
+            raise ModelFileError(f"[structure.{surf}] is only allowed with structure.section = 'explicit'")
+        sec = _table(f"structure.{surf}", _SECTION, table)
+        missing = [k for k, v in sec.items() if v is None]
+        if missing:
+            raise ModelFileError(f"missing key structure.{surf}.{missing[0]}")
+        st[surf] = sec
+    fl = model["flight"]
+    if fl["altitude"] is not None and fl["q"] is not None:
+        raise ModelFileError("flight.altitude and flight.q exclude each other: give one")
+    if fl["altitude"] is None and fl["q"] is None:
+        fl["altitude"] = 0.0
+    return model
+
+
+def load_model(path):
+    """Read and check a model file (``.toml`` or ``.json``); see ``parse_model``."""
+    path = Path(path)
+    if not path.is_file():
+        raise ModelFileError(f"model file {str(path)!r} does not exist")
+    text = path.read_text(encoding="utf-8")
+    try:
+        data = json.loads(text) if path.suffix.lower() == ".json" else tomllib.loads(text)
+    except (tomllib.TOMLDecodeError, json.JSONDecodeError) as err:
+        raise ModelFileError(f"{path}: not valid {'JSON' if path.suffix.lower() == '.json' else 'TOML'}: {err}")
+    return parse_model(data, source=str(path))

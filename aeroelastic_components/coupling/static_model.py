@@ -1,0 +1,233 @@
+"""The whole static aeroelastic model: geometry, sections, mass and one or more flight points.
+
+``ModelDefinition`` gathers what a run needs (planforms, beam mesh, sections, material, hinge,
+coupling options) and is made from a checked model file by ``ModelDefinition.from_model``;
+``StaticAeroelasticModel`` is the OpenMDAO group; ``FlightPoint`` one flight condition.
+
+    geometry (WingGeometry: twist_cp, cant, winglet_twist -> x_aero0, x_struct0, hinge, chords)
+    sections (WingBoxSection: t_skin, t_spar -> A, I1, ...; or fixed PBEAM tables)
+    mass     (BeamMass)
+    <point>  (StaticAeroelasticPoint per flight point: its own alpha, mach, q/altitude)
+"""
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import openmdao.api as om
+
+from aeroelastic_components.common.atmosphere import dynamic_pressure, isa
+from aeroelastic_components.coupling.coupled import CouplingOptions, StaticAeroelasticPoint
+from aeroelastic_components.common.flight_conditions import ALPHA_RANGE_DEG
+from aeroelastic_components.geometry.folding_wing import FoldingWing
+from aeroelastic_components.geometry.planform import BeamMesh, WingletPlanform, WingPlanform
+from aeroelastic_components.geometry.wing_geometry import WingGeometry
+from aeroelastic_components.presets.atr72 import WingBoxSizing, wingbox_parameters
+from aeroelastic_components.structures import (AL2024, BeamMass, BeamSection, Material, WingBoxSection,
+                                               paper_section, pbeam_recovery)
+from aeroelastic_components.structures.beam_element import PROP_ORDER
+from aeroelastic_components.structures.beam_solver_comp import PROP_UNITS
+from aeroelastic_components.structures.beam_stress_comp import REC_KEYS, REC_UNITS
+
+
+@dataclass(frozen=True)
+class FlightPoint:
+    """One flight condition: angle of attack (deg), Mach and either an ISA altitude (m) or q (Pa).
+
+    With ``lift_target`` (N, half model) the point is trimmed: alpha_deg is only the start value
+    and alpha is solved, within ALPHA_RANGE_DEG, so that the lift equals the target (a target out
+    of that range's reach raises AnalysisError).
+    """
+    name: str
+    alpha_deg: float
+    mach: float = 0.4
+    altitude: float = None
+    q: float = None
+    lift_target: float = None
+
+    def __post_init__(self):
+        if (self.altitude is None) == (self.q is None):
+            raise ValueError(f"FlightPoint {self.name!r}: give altitude (m) or q (Pa), exactly one")
+        if self.q is not None and not self.q > 0:
+            raise ValueError(f"FlightPoint {self.name!r}: q must be > 0 Pa, got {self.q!r}")
+        if not 0.0 <= self.mach < 0.95:
+            raise ValueError(f"FlightPoint {self.name!r}: mach must lie in [0, 0.95), got {self.mach!r}")
+        lo, hi = ALPHA_RANGE_DEG
+        if not lo <= self.alpha_deg <= hi:
+            raise ValueError(f"FlightPoint {self.name!r}: alpha_deg must lie in [{lo:g}, {hi:g}], "
+                             f"got {self.alpha_deg!r}")
+
+
+@dataclass(frozen=True)
+class ModelDefinition:
+    """Everything one static aeroelastic model needs.
+
+    section : 'wingbox' (thin-walled box from ``wingbox``), 'paper' (the seed's Tables 1-2) or
+              'explicit' (``explicit_sections`` = {segment: {A, I1, I2, I12, J, shear_area_1, shear_area_2}})
+    """
+    wing: WingPlanform
+    winglet: WingletPlanform = None
+    beam_mesh: BeamMesh = field(default_factory=lambda: BeamMesh(element_size=0.025))
+    section: str = "wingbox"
+    wingbox: WingBoxSizing = field(default_factory=WingBoxSizing)
+    explicit_sections: dict = None
+    material: Material = AL2024
+    hinge_stiffness: float = np.inf
+    solver: CouplingOptions = field(default_factory=CouplingOptions)
+    symmetric: bool = True
+    s_ref: float = None
+    safety_factor: float = 1.5
+
+    def __post_init__(self):
+        if self.section not in ("wingbox", "paper", "explicit"):
+            raise ValueError(f"ModelDefinition.section must be 'wingbox', 'paper' or 'explicit', got {self.section!r}")
+        if self.section == "explicit" and not self.explicit_sections:
+            raise ValueError("ModelDefinition.explicit_sections is required with section = 'explicit'")
+        if not self.hinge_stiffness > 0:
+            raise ValueError(f"ModelDefinition.hinge_stiffness must be > 0 N m/rad (inf = locked), "
+                             f"got {self.hinge_stiffness!r}")
+
+    @classmethod
+    def from_model(cls, model):
+        """From a checked model-file dict (``model_file.parse_model``)."""
+        w, wl, st, op = model["wing"], model["winglet"], model["structure"], model["options"]
+        wing = WingPlanform(**{k: (tuple(v) if k == "twist_deg" else v) for k, v in w.items()})
+        winglet = None
+        hinge = np.inf
+        if wl is not None:
+            winglet = WingletPlanform(**{k: v for k, v in wl.items() if k != "hinge_stiffness"})
+            hinge = wl["hinge_stiffness"]
+        if st["elements"] is not None:
+            mesh = BeamMesh(wing_elements=st["elements"]["wing"], winglet_elements=st["elements"].get("winglet"))
+        else:
+            mesh = BeamMesh(element_size=st["element_size"])
+        mat = st["material"]
+        material = AL2024 if mat == "al2024" else Material(name="model file material", **mat)
+        skin, spar = st["skin_thickness"], st["spar_thickness"]
+        d = WingBoxSizing()
+        sizing = WingBoxSizing(front_spar=st["front_spar"], rear_spar=st["rear_spar"],
+                               skin_root=skin[0] if skin else d.skin_root,
+                               skin_tip=skin[-1] if skin else d.skin_tip,
+                               spar_root=spar[0] if spar else d.spar_root,
+                               spar_tip=spar[-1] if spar else d.spar_tip,
+                               winglet_skin=st["winglet_skin_thickness"] or d.winglet_skin,
+                               winglet_spar=st["winglet_spar_thickness"] or d.winglet_spar)
+        explicit = None
+        if st["section"] == "explicit":
+            explicit = {s: st[s] for s in ("wing", "winglet") if st[s] is not None}
+        solver = CouplingOptions(coupling=op["coupling"], transfer=op["transfer"])
+        return cls(wing=wing, winglet=winglet, beam_mesh=mesh, section=st["section"], wingbox=sizing,
+                   explicit_sections=explicit, material=material, hinge_stiffness=hinge, solver=solver,
+                   symmetric=op["symmetric"], s_ref=op["s_ref"], safety_factor=op["safety_factor"])
+
+    def with_cant(self, cant_deg):
+        """The same model with another winglet cant angle (deg)."""
+        if self.winglet is None:
+            raise ValueError("cant: the model has no winglet")
+        return replace(self, winglet=replace(self.winglet, cant_deg=float(cant_deg)))
+
+    def folding_wing(self):
+        return FoldingWing(self.wing, self.winglet, self.beam_mesh)
+
+
+def fixed_sections(definition, geo):
+    """PBEAM-like sections ('paper' or 'explicit') and their stress recovery data at the box corners.
+
+    Recovery points: the corners of the box between the spars, y = +-(rear - front) c / 2 and
+    z = +-(t/c) c / 2 in element axes, with tau = T r / J (``stress.pbeam_recovery``).
+    """
+    lay = geo.beam_layout
+    if definition.section == "paper":
+        sec = paper_section(lay)
+    else:
+        sec = BeamSection.from_segments(lay, definition.explicit_sections)
+    wb = definition.wingbox
+    half_w = 0.5 * (wb.rear_spar - wb.front_spar) * geo.beam_chord()
+    half_h = 0.5 * geo.beam_thickness()
+    y = half_w[:, None] * np.array([-1.0, -1.0, 1.0, 1.0])
+    z = half_h[:, None] * np.array([1.0, -1.0, 1.0, -1.0])
+    return sec.as_dict(), pbeam_recovery(y, z, sec.J, lay.n_elements)
+
+
+class StaticAeroelasticModel(om.Group):
+    """Geometry, sections and mass shared by the flight points, then one coupled group per point.
+
+    Design inputs (promoted): ``twist_cp`` (deg), ``cant``, ``winglet_twist``, ``winglet_toe``
+    (deg), and for the wing box ``t_skin``, ``t_spar`` (n_elem,) m. Each point's variables are
+    under its name: ``<point>.alpha``, ``<point>.CL``, ``<point>.hinge_moment``, ...
+    """
+
+    def initialize(self):
+        self.options.declare("definition", types=ModelDefinition, desc="the model")
+        self.options.declare("points", types=(list, tuple), desc="FlightPoint per flight condition")
+        self.options.declare("rigid", types=bool, default=False, desc="aerodynamics only")
+        self.options.declare("geometry_partials", types=bool, default=True,
+                             desc="derivatives w.r.t. the geometry (shape design variables)")
+
+    def setup(self):
+        d = self.options["definition"]
+        geo = d.folding_wing()
+        self.folding_wing = geo
+        bl, al = geo.beam_layout, geo.aero_layout
+        ne = bl.n_elements
+        has_hinge = bl.hinge is not None
+        self.add_subsystem("geometry", WingGeometry(wing=d.wing, winglet=d.winglet, beam_mesh=d.beam_mesh),
+                           promotes=["*"])
+        if d.section == "wingbox":
+            wb = d.wingbox
+            p = wingbox_parameters(geo, wb)
+            self.add_subsystem("sections", WingBoxSection(n_elem=ne, front_spar=wb.front_spar, rear_spar=wb.rear_spar),
+                               promotes_inputs=["t_skin", "t_spar", "thickness_to_chord"],
+                               promotes_outputs=[*PROP_ORDER, *REC_KEYS])
+            self.connect("beam_chord", "sections.chord")
+            tc = p.depth / p.chord
+            self.set_input_defaults("thickness_to_chord", tc)
+            self.set_input_defaults("t_skin", p.skin_thickness, units="m")
+            self.set_input_defaults("t_spar", p.spar_thickness, units="m")
+        else:
+            props, rec = fixed_sections(d, geo)
+            ivc = self.add_subsystem("sections", om.IndepVarComp(), promotes=["*"])
+            for k in PROP_ORDER:
+                ivc.add_output(k, props[k], units=PROP_UNITS[k])
+            for k in REC_KEYS:
+                ivc.add_output(k, rec[k], units=REC_UNITS[k])
+        self.add_subsystem("mass", BeamMass(layout=bl, material=d.material),
+                           promotes_inputs=["x_struct0", "A"], promotes_outputs=["structural_mass", "cg"])
+        coupling = dict(aero_layout=al, beam_layout=bl, material=d.material, hinge_stiffness=float(d.hinge_stiffness),
+                        solver=d.solver, symmetric=d.symmetric, s_ref=d.s_ref, rigid=self.options["rigid"],
+                        x_aero0_ref=geo.x_aero0(), x_struct0_ref=geo.x_struct0(),
+                        geometry_partials=self.options["geometry_partials"])
+        shared = ["x_aero0"] + (["hinge_point", "hinge_axis"] if has_hinge else [])
+        if not self.options["rigid"]:
+            shared += ["x_struct0", *PROP_ORDER, *REC_KEYS]
+        for pt in self.options["points"]:
+            # load scale q S and length scale (semi-span) of the point for the solver norms
+            q = pt.q if pt.q is not None else dynamic_pressure(isa(pt.altitude)[1], pt.mach)
+            load_ref = float(max(q, 1.0) * d.wing.area)
+            self.add_subsystem(pt.name, StaticAeroelasticPoint(
+                coupling=dict(coupling, load_ref=load_ref, length_ref=float(d.wing.semi_span)),
+                flight_input="q" if pt.q is not None else "altitude",
+                safety_factor=float(d.safety_factor), trim=pt.lift_target is not None), promotes_inputs=shared)
+
+
+def build_problem(definition, points, rigid=False, geometry_partials=True, driver=None, reports=False):
+    """An ``om.Problem`` with a ``StaticAeroelasticModel``, set up and with the points' flight values set."""
+    prob = om.Problem(reports=reports)
+    prob.model.add_subsystem("model", StaticAeroelasticModel(definition=definition, points=list(points), rigid=rigid,
+                                                             geometry_partials=geometry_partials), promotes=["*"])
+    if driver is not None:
+        prob.driver = driver
+    prob.setup()
+    set_flight_points(prob, points)
+    return prob
+
+
+def set_flight_points(prob, points):
+    """Put each FlightPoint's alpha, mach and q/altitude into the problem."""
+    for pt in points:
+        prob.set_val(f"{pt.name}.alpha", pt.alpha_deg, units="deg")
+        if pt.lift_target is not None:
+            prob.set_val(f"{pt.name}.lift_target", pt.lift_target, units="N")
+        prob.set_val(f"{pt.name}.mach", pt.mach)
+        if pt.q is not None:
+            prob.set_val(f"{pt.name}.q", pt.q, units="Pa")
+        else:
+            prob.set_val(f"{pt.name}.altitude", pt.altitude, units="m")

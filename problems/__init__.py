@@ -1,0 +1,1 @@
+"""Runnable OpenMDAO problem scripts (importable as ``problems.<name>`` by the tests)."""

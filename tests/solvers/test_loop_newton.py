@@ -1,0 +1,122 @@
+"""LoopNewton (loop_newton.py): Newton's linearisations skip the partials w.r.t. the loop's external
+inputs, and the total derivatives do not see the difference.
+
+The O(n^2) AIC-derivative kernel is counted: an analysis of the linear (SOL 144) formulation, whose
+AIC sits on the jig (an external input), must not call it; compute_totals calls it once. In the
+nonlinear formulation the AIC moves with the loop's own u_aero: Newton needs the kernel and gets it.
+Totals after a design change (Newton linearised with stale external partials) must equal those of a
+fresh problem built at the new design. Newton's norm measures the displacement-transfer residual
+against the semi-span (norm_refs): one Newton step per design on the finest seed model.
+"""
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from openmdao.utils.assert_utils import assert_near_equal
+
+from aeroelastic_components.aerodynamics import vortex_kernels, vortex_lattice_solver
+from aeroelastic_components.coupling.static_model import FlightPoint
+
+from tests.coupling.opt_models import coarse_definition, model_problem
+
+POINT = FlightPoint("p", alpha_deg=4.0, mach=0.4, q=11348.4)
+OF = ["p.CL", "p.CDi", "p.hinge_moment", "p.failure", "p.tip_displacement"]
+WRT = {"twist_cp": None, "cant": None, "winglet_twist": None, "t_skin": [0, 12, 27], "p.alpha": None,
+       "p.mach": None}
+
+
+@pytest.fixture
+def kernel_calls(monkeypatch):
+    calls = []
+    kernel = vortex_kernels.aic_gamma_derivatives
+
+    def counted(*args, **kw):
+        calls.append(1)
+        return kernel(*args, **kw)
+    monkeypatch.setattr(vortex_lattice_solver.vk, "aic_gamma_derivatives", counted)
+    return calls
+
+
+def _problem(coupling, cant=45.0, twist=(1.0, 0.5, -1.0)):
+    prob = model_problem(coarse_definition(cant=cant, coupling=coupling, atol=1e-10, rtol=1e-15), [POINT],
+                         design_vars=WRT)
+    prob.set_val("twist_cp", list(twist))
+    prob.set_val("cant", cant)
+    return prob
+
+
+@pytest.mark.parametrize("coupling, newton_calls", [("linear", 0), ("nonlinear", None)])
+def test_newton_skips_the_kernel_only_where_the_jig_is_external(coupling, newton_calls, kernel_calls):
+    prob = _problem(coupling)
+    prob.run_model()
+    n_newton = len(kernel_calls)
+    if newton_calls is None:
+        assert n_newton >= 1          # the deformed AIC geometry is a state of the loop
+    else:
+        assert n_newton == newton_calls
+    prob.compute_totals(of=OF, wrt=list(WRT))
+    # the loop's lattice solver: one kernel call per linearisation (for the totals)
+    assert len(kernel_calls) - n_newton == 1
+
+
+@pytest.mark.parametrize("coupling", ["linear", "nonlinear"])
+def test_totals_after_a_design_change_equal_a_fresh_problem(coupling):
+    prob = _problem(coupling)
+    prob.run_model()
+    prob.compute_totals(of=OF, wrt=list(WRT))          # external partials at the first design
+    new_twist, new_cant = (2.0, -0.5, 1.5), 60.0
+    prob.set_val("twist_cp", list(new_twist))
+    prob.set_val("cant", new_cant)
+    prob.run_model()                                    # Newton: external partials left stale
+    J = prob.compute_totals(of=OF, wrt=list(WRT))
+    fresh = _problem(coupling, cant=new_cant, twist=new_twist)
+    fresh.run_model()
+    J_ref = fresh.compute_totals(of=OF, wrt=list(WRT))
+    worst = max(np.max(np.abs(J[k] - J_ref[k])) / max(np.max(np.abs(J_ref[k])), 1e-300)
+                for k in J_ref if np.max(np.abs(J_ref[k])) > 0.0)
+    print(f"\n{coupling}: worst block difference vs a fresh problem {worst:.1e}")
+    # both solves converge to rtol 1e-10 (LoopBlockGS) from Newton states converged to atol 1e-10:
+    # the blocks agree to ~1e-10, a stale partial would be O(1) off
+    assert worst < 1e-8
+
+
+def test_newton_norm_measures_u_aero_relative_to_the_semi_span():
+    """LoopNewton's norm: the u_aero residual (m) divided by the semi-span, the others as scaled
+    by OpenMDAO (the beam's by q S); computed here from the residual vector independently."""
+    prob = _problem("linear")
+    prob.run_model()
+    coupled = prob.model._get_subsystem("model.p.coupled")
+    newton = coupled.nonlinear_solver
+    span = prob.model.model.options["definition"].wing.semi_span
+    assert newton.options["norm_refs"] == {"disp_xfer.u_aero": span}
+    coupled._outputs.set_val(coupled._outputs.asarray() * (1.0 + 1e-3))       # a state off the solution
+    with coupled._scaled_context_all():
+        coupled._apply_nonlinear()
+        r = coupled._residuals
+        parts = {name.split(".")[-1]: r.asarray()[a:b].copy() for name, a, b in r.ranges()}
+        norm = newton._iter_get_norm()
+    expected = np.sqrt(sum(np.sum(v ** 2) for k, v in parts.items() if k != "u_aero")
+                       + np.sum((parts["u_aero"] / span) ** 2))
+    assert np.linalg.norm(parts["u_aero"]) > 0.0
+    assert_near_equal(norm, expected, 1e-12)
+
+
+def test_one_newton_step_per_design_on_the_finest_seed_model():
+    """The linear formulation is linear in the states: one Newton step must do, whatever the design.
+    On the finest seed model (3011 elements, 1800 boxes) the u_aero residual the beam's round-off
+    leaves after that step was 0.9-2.0e-7 m in norm, at atol 1e-7: Newton took 3, 4, 6 and 1
+    iterations for these four designs. Measured against the semi-span it is ~1e-8."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+    import bench_totals
+    prob, _ = bench_totals.build(0.005, "fine", "rev", "lbgs")
+    prob.run_model()
+    newton = prob.model._get_subsystem("model.case3.coupled").nonlinear_solver
+    base = bench_totals.sizing_base(prob)
+    iterations = []
+    for k in range(4):
+        bench_totals.set_design(prob, k, base)
+        prob.run_model()
+        iterations.append(newton._iter_count)
+    print(f"\nNewton iterations per design: {iterations}")
+    assert iterations == [1, 1, 1, 1]
