@@ -24,6 +24,8 @@ setup(
         "numba>=0.59",
         # figures of the paper cases, DOE reports and solver studies
         "matplotlib>=3.7",
+        # the BLAS and numba thread pools are set on purpose (DESIGN.md, portability)
+        "threadpoolctl>=3.1",
     ],
     extras_require={
         "test": ["pytest>=7"],
