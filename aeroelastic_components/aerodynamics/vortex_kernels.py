@@ -28,7 +28,7 @@ TREFFTZ_BLOCKS = 32        # parallel blocks of points in trefftz_drag_gradients
 
 # The pair kernels are branch-free (the vortex core is a select, not an early return) and inlined,
 # so that LLVM vectorises the loops over the vortices k of aic_matrix and aic_gamma_derivatives
-# (AVX2 / AVX-512 on this machine: 2.5x and 3.5x faster than the branching loops, same values).
+# (an early return would keep the loop scalar; the select gives the same values).
 
 @njit(cache=True, inline="always")
 def _bound(px, py, pz, ax, ay, az, bx, by, bz):

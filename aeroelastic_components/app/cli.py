@@ -60,7 +60,7 @@ def build_parser():
     st.add_argument("--plot", metavar="DIR", help="write PNG plots of the deformation into DIR")
     st.set_defaults(func=_static)
 
-    pc = sub.add_parser("paper-cases", help="the seed's 4 flight cases x 6 models (24 runs)")
+    pc = sub.add_parser("paper-cases", help="the reference paper's 4 flight cases x 6 models (24 runs)")
     pc.add_argument("--out", default="paper_cases", help="output folder (default: paper_cases)")
     pc.add_argument("--quick", action="store_true", help="the coarsest model only (4 runs)")
     pc.add_argument("--model", help="model file (default: problems/models/atr72_paper.toml)")

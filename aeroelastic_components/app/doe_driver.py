@@ -1,6 +1,6 @@
 """DOE driver: winglet cant x winglet twist x the reference paper's four flight cases, recorded to SQLite.
 
-One ``StaticAeroelasticModel`` holds the seed's four flight cases (section 9: alpha 3 / 8 deg,
+One ``StaticAeroelasticModel`` holds the reference paper's four flight cases (section 9: alpha 3 / 8 deg,
 q = 11348.4 Pa (sea level) / 4604.32 Pa (7000 m), Mach 0.4) as four flight points ``case1`` ..
 ``case4``; an OpenMDAO ``DOEDriver`` runs it over a full-factorial grid (or a Latin hypercube) of
 ``cant`` and ``winglet_twist`` (deg) and an ``om.SqliteRecorder`` records every case (design,
@@ -45,7 +45,8 @@ RESPONSES = ("hinge_moment", "hinge_moment_structural", "CDi", "CL", "failure", 
 
 
 def seed_flight_points(mach=0.4):
-    """The seed's four flight cases (section 9) as FlightPoints ``case1`` .. ``case4`` (q given, Pa)."""
+    """The reference paper's four flight cases (section 9) as FlightPoints ``case1`` .. ``case4``
+    (q given, Pa)."""
     return [FlightPoint(f"case{c['id']}", alpha_deg=c["alpha_deg"], mach=mach, q=c["q"])
             for c in load_seed()["cases_section9"]]
 
@@ -197,7 +198,7 @@ def run_sweep(definition, designs, points=None, recorder_path="cases.sql", run_p
               progress=print):
     """Build, run and clean up (close the case file of) the sweep; return the Problem.
 
-    ``points`` default to the seed's four flight cases; see ``build_doe_problem`` for the rest.
+    ``points`` default to the reference paper's four flight cases; see ``build_doe_problem`` for the rest.
     """
     points = seed_flight_points() if points is None else points
     prob = build_doe_problem(definition, designs, points, recorder_path, run_parallel=run_parallel,
@@ -208,5 +209,5 @@ def run_sweep(definition, designs, points=None, recorder_path="cases.sql", run_p
 
 
 def coarse_definition(model_path=DEFAULT_MODEL, element_size=0.025, boxes="coarse"):
-    """The model file's definition on the seed's coarse mesh (0.025 m elements, 600 + 200 boxes)."""
+    """The model file's definition on the paper's coarse mesh (0.025 m elements, 600 + 200 boxes)."""
     return model_definition(ModelDefinition.from_model(load_model(model_path)), element_size, boxes)

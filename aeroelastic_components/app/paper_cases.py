@@ -1,9 +1,9 @@
-"""The seed's study: 4 flight cases x 6 models (3 beam element sizes x 2 box meshes) = 24 runs.
+"""The reference paper's study: 4 flight cases x 6 models (3 beam element sizes x 2 box meshes) = 24 runs.
 
-Each model is built once and solved for the four cases (section 9 of the seed: alpha 3 / 8 deg
+Each model is built once and solved for the four cases (section 9 of the reference paper: alpha 3 / 8 deg
 at sea level (q = 11348.4 Pa) and 7000 m (q = 4604.32 Pa), Mach 0.4). Every run is recorded
 with OpenMDAO's SqliteRecorder (``cases_<element size>m_<boxes>.sql``, one per model); the table goes to ``results.md`` / ``results.csv``
-next to the paper's Nastran times (Table 6) and the figures like the seed's Figures 11-15 to PNG.
+next to the paper's Nastran times (Table 6) and the figures like the reference paper's Figures 11-15 to PNG.
 """
 import time
 from dataclasses import replace
@@ -29,8 +29,9 @@ class StudyRecorder(om.SqliteRecorder):
     """OpenMDAO's SqliteRecorder without the model-viewer data and without an fsync per metadata
     row (``PRAGMA synchronous = OFF``).
 
-    The recorder commits once per system and solver when it records the model's metadata: some
-    900 commits for the six models, 14 s on a loaded disk. The file is the same SQLite case file
+    The recorder commits once per system and solver when it records the model's metadata, and with
+    an fsync per commit the study's run time follows the disk's latency rather than the solves. The
+    file is the same SQLite case file
     (``om.CaseReader`` reads it); only a crash while writing could leave it incomplete.
     """
 
@@ -44,7 +45,7 @@ class StudyRecorder(om.SqliteRecorder):
 
 
 def seed_cases(mach=0.4):
-    """The seed's four flight cases (section 9) as FlightPoints named 'point', with their ids."""
+    """The reference paper's four flight cases (section 9) as FlightPoints named 'point', with their ids."""
     seed = load_seed()
     return [(c["id"], c["altitude_m"], FlightPoint("point", alpha_deg=c["alpha_deg"], mach=mach, q=c["q"]))
             for c in seed["cases_section9"]]
@@ -57,12 +58,12 @@ def seed_models(quick=False):
 
 
 def nastran_seconds():
-    """{(element size, boxes '600+200' style): seconds} from the seed's Table 6."""
+    """{(element size, boxes '600+200' style): seconds} from the reference paper's Table 6."""
     return {(r["element_size_m"], r["boxes"]): r["seconds"] for r in load_seed()["nastran_cost_table6"]}
 
 
 def model_definition(base, element_size, boxes):
-    """``base`` with the seed's beam element size and box mesh."""
+    """``base`` with the reference paper's beam element size and box mesh."""
     m = BOX_MESHES[boxes]
     wing = replace(base.wing, chordwise_boxes=m.wing_chordwise, spanwise_boxes=m.wing_spanwise)
     winglet = base.winglet and replace(base.winglet, chordwise_boxes=m.winglet_chordwise,
@@ -123,7 +124,8 @@ def run_paper_cases(out_dir="paper_cases", quick=False, model_path=None, progres
 
 
 def seed_ordering_holds(results, model):
-    """The seed's section 9 finding: case 3 has the largest translation and stress of ``model``'s four cases."""
+    """The reference paper's section 9 finding: case 3 has the largest translation and stress of
+    ``model``'s four cases."""
     runs = {r["case"]: r for r in results if r["model"] == model}
     top_t = max(runs, key=lambda c: runs[c]["max_translation"])
     top_s = max(runs, key=lambda c: runs[c]["max_von_mises"])

@@ -1,4 +1,4 @@
-"""Results table and figures of the seed's 24-run study (its Table 6 and Figures 11-15).
+"""Results table and figures of the reference paper's 24-run study (its Table 6 and Figures 11-15).
 
 Plain matplotlib on the Agg backend; every function takes the per-run result dicts
 that ``paper_cases.run_paper_cases`` produces (keys as in ``aeroelastic static --json``).

@@ -1,5 +1,5 @@
 """International Standard Atmosphere (ICAO Doc 7488, ISO 2533) up to 20 km, and the
-dynamic pressure q = 0.5 gamma p M^2 of the seed's eq. (19)-(21).
+dynamic pressure q = 0.5 gamma p M^2 of the reference paper's eq. (19)-(21).
 
 Plain numpy and complex-safe, so the OpenMDAO component in ``flight_conditions.py``
 can check its analytic partials by complex step.
@@ -37,7 +37,7 @@ def isa(altitude):
 
     With the geopotential altitude h: troposphere T = T0 - L h, p = p0 (T/T0)^(g0/(R L));
     isothermal layer (h 11-20 km) p = p11 exp(-g0 (h - 11000) / (R T11)). At 7000 m this
-    gives p = 41105.25 Pa, which the seed rounds to 41110 Pa.
+    gives p = 41105.25 Pa, which the reference paper rounds to 41110 Pa.
     """
     check_altitude(altitude)
     h = geopotential(np.asarray(altitude))
@@ -49,7 +49,7 @@ def isa(altitude):
 
 
 def dynamic_pressure(p, mach):
-    """q = 0.5 gamma p M^2 (Pa), the seed's eq. (19): the same as 0.5 rho V^2 with V = M a."""
+    """q = 0.5 gamma p M^2 (Pa), the reference paper's eq. (19): the same as 0.5 rho V^2 with V = M a."""
     return 0.5 * GAMMA * p * mach ** 2
 
 

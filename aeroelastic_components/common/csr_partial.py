@@ -7,7 +7,8 @@ class CsrPartial:
     """Fixed sparsity (rows, cols) of one partial, declared and set as a CSR matrix.
 
     OpenMDAO applies a sub-Jacobian declared by rows/cols with np.bincount over its entries in every
-    product, a CSR one with scipy's sparse product: 3-5x faster. The partials the coupled loop applies
+    product (a scatter with temporaries per product), a CSR one with scipy's compiled sparse product,
+    several times cheaper. The partials the coupled loop applies
     in every Gauss-Seidel sweep, or once per adjoint solve, are declared this way.
 
     rows, cols : (nnz,) int, unique (row, col) pairs; shape : (size of, size wrt)

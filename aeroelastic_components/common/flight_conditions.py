@@ -14,7 +14,7 @@ class FlightConditions(om.ExplicitComponent):
 
     Inputs ``altitude`` (m, in [0, 20000]) and ``mach`` (-, in [0, 1)); outputs the
     static temperature ``T`` (K), pressure ``p`` (Pa), density ``rho`` (kg/m^3),
-    true airspeed ``v`` (m/s) and dynamic pressure ``q`` = 0.5 gamma p M^2 (Pa, seed eq. 19).
+    true airspeed ``v`` (m/s) and dynamic pressure ``q`` = 0.5 gamma p M^2 (Pa, paper eq. 19).
     """
 
     def setup(self):

@@ -51,8 +51,8 @@ class CouplingOptions:
                        for solver studies)
     atol, rtol       : residual tolerances of the nonlinear solver. Newton's norm: the beam residual
                        divided by q S (a relative load imbalance), the displacement transfer's by the
-                       semi-span (a relative displacement), the lattice's in its own units; round-off
-                       leaves ~1e-8 on the finest seed model
+                       semi-span (a relative displacement), the lattice's in its own units; the beam's
+                       round-off leaves ~1e-8 there on the finest ATR 72 model, below atol
     maxiter          : nonlinear iterations allowed (None: 30 for Newton, 300 for block Gauss-Seidel)
     iprint           : solver print level (-1 silent, 0 errors, 1 convergence summary, 2 every iteration)
     """
@@ -85,8 +85,8 @@ def _linear_solver(kind, iprint):
 
     # rtol 1e-10, not 1e-12: the round-off floor of the coupled residual is ~5e-12 of ||b|| on
     # the small test model and ~1e-10 on the ATR coarse model at 0.9 q_div (condition number
-    # ~ 1 / (1 - q / q_div)); a tolerance below it can never be met, so GMRES ran its 200
-    # iterations in every Newton step near divergence (16 s instead of 1 s).
+    # ~ 1 / (1 - q / q_div)); a tolerance below it can never be met, and GMRES would run its
+    # 200 iterations in every Newton step near divergence.
     krylov = BestIterateGMRES(maxiter=200, atol=1e-12, rtol=1e-10, iprint=iprint, restart=50)
     krylov.precon = ZeroStartBlockGS(maxiter=1, iprint=-1)
     return krylov

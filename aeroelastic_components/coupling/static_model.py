@@ -60,7 +60,7 @@ class FlightPoint:
 class ModelDefinition:
     """Everything one static aeroelastic model needs.
 
-    section : 'wingbox' (thin-walled box from ``wingbox``), 'paper' (the seed's Tables 1-2) or
+    section : 'wingbox' (thin-walled box from ``wingbox``), 'paper' (the reference paper's Tables 1-2) or
               'explicit' (``explicit_sections`` = {segment: {A, I1, I2, I12, J, shear_area_1, shear_area_2}})
     """
     wing: WingPlanform

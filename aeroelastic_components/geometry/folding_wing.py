@@ -10,7 +10,7 @@ Wing, in its own frame (x aft, eta along the span in the dihedral plane, zeta no
         X = x_ea + d cos(theta),  Z = -d sin(theta)
     global: x = X, y = eta cos(Gamma) - Z sin(Gamma), z = eta sin(Gamma) + Z cos(Gamma)
 Fold line: through the wing tip elastic-axis point p_h along a_h = R_Gamma (cos theta_f, 0,
--sin theta_f), theta_f = 0 (winglet twist_mode 'incidence': the seed's streamwise fold, +x) or the
+-sin theta_f), theta_f = 0 (winglet twist_mode 'incidence': the reference paper's streamwise fold, +x) or the
 wing tip station's twist theta_t ('twisting': along the twisted tip chord). The winglet frame:
 e1 = a_h, e_s = R_Gamma (0, 1, 0) (the wing's span direction in its dihedral plane), n = e1 x e_s
 = R_Gamma (sin theta_f, 0, cos theta_f) (d e1 / d theta_f = -n, d n / d theta_f = e1).

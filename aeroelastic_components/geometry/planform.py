@@ -145,7 +145,7 @@ class WingletPlanform:
                          to the whole winglet (an all-moving winglet; the sections step at the fold);
                          'twisting': the fold line along the twisted wing tip chord and the
                          incidence growing linearly from 0 at the fold to twist_deg - toe_deg at the
-                         tip (the seed's twisting winglet: the winglet root section is the wing tip
+                         tip (the reference paper's twisting winglet: the winglet root section is the wing tip
                          section at every cant and twist, so the surfaces never cross)
     chordwise_boxes    : aero boxes along the chord (>= 1)
     spanwise_boxes     : aero boxes along the span (>= 1)

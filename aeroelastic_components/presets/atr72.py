@@ -1,4 +1,4 @@
-"""The seed's ATR 72 half wing with a folding winglet (``atr72_seed.json``) and its meshes
+"""The reference paper's ATR 72 half wing with a folding winglet (``atr72_seed.json``) and its meshes
 and beam-section presets.
 
 Planform (json 'assumed'): semi-span 13.5 m, chords 2.57 / 1.53 m (area 27.675 m^2 = Table 1
@@ -41,7 +41,7 @@ WINGLET_LE_SWEEP_DEG = 26.25
 
 
 def load_seed():
-    """The seed's numbers (``atr72_seed.json``) as a dict (read-only use)."""
+    """The reference paper's numbers (``atr72_seed.json``) as a dict (read-only use)."""
     with open(SEED_PATH) as f:
         return json.load(f)
 
@@ -72,7 +72,7 @@ def _box_mesh(boxes):
 
 
 def atr72_wing(boxes="coarse", twist_deg=(0.0,), thickness_to_chord=0.15):
-    """The seed's half wing as a WingPlanform (``boxes`` 'coarse' or 'fine')."""
+    """The reference paper's half wing as a WingPlanform (``boxes`` 'coarse' or 'fine')."""
     a = load_seed()["assumed"]
     m = _box_mesh(boxes)
     b, cr, ct = a["wing_semi_span_m"], a["wing_root_chord_m"], a["wing_tip_chord_m"]
@@ -86,7 +86,7 @@ def atr72_wing(boxes="coarse", twist_deg=(0.0,), thickness_to_chord=0.15):
 
 
 def atr72_winglet(boxes="coarse", cant_deg=0.0, twist_deg=0.0, toe_deg=0.0, thickness_to_chord=0.12):
-    """The seed's winglet as a WingletPlanform (LE sweep ASSUMED, see module docstring)."""
+    """The reference paper's winglet as a WingletPlanform (LE sweep ASSUMED, see module docstring)."""
     a = load_seed()["assumed"]
     m = _box_mesh(boxes)
     return WingletPlanform(span=a["winglet_span_m"], root_chord=a["winglet_root_chord_m"],
@@ -97,7 +97,7 @@ def atr72_winglet(boxes="coarse", cant_deg=0.0, twist_deg=0.0, toe_deg=0.0, thic
 
 
 def atr72_folding_wing(element_size=0.025, boxes="coarse", cant_deg=0.0, winglet=True, twist_deg=(0.0,)):
-    """The seed's wing + winglet (or the plain wing, ``winglet=False``) as a FoldingWing.
+    """The reference paper's wing + winglet (or the plain wing, ``winglet=False``) as a FoldingWing.
 
     element_size : m, beam element size (Table 5: 0.025, 0.01, 0.005)
     boxes        : 'coarse' (10x60 + 10x20) or 'fine' (15x90 + 15x30)

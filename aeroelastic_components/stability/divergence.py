@@ -1,6 +1,6 @@
 """Static aeroelastic divergence: the smallest positive q with det(K - q Q_aa) = 0.
 
-Nastran's SOL 144 divergence analysis solves (K_aa - q Q_aa) u = 0 (seed eq. 18) on the
+Nastran's SOL 144 divergence analysis solves (K_aa - q Q_aa) u = 0 (paper eq. 18) on the
 structural dofs. With the linear (jig-shape) vortex lattice the aerodynamic stiffness per
 unit q factors as Q_aa = B C with
 

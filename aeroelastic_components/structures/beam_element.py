@@ -234,8 +234,9 @@ class ElementSet:
 
 
 def matvec(m, v):
-    """Batched m_n v_n: (n, i, j) x (n, j) -> (n, i) ("nij,nj->ni"; matmul is 3x faster than
-    einsum on the complex-step element sets)."""
+    """Batched m_n v_n: (n, i, j) x (n, j) -> (n, i) ("nij,nj->ni"; matmul, not einsum: the
+    complex-step element sets pass through here, and matmul's batched kernel handles complex
+    operands without einsum's generic loop)."""
     return np.matmul(m, v[..., None])[..., 0]
 
 

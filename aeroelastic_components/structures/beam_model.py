@@ -462,7 +462,7 @@ class BeamModel:
     def _perturbed_sets(self, x, props, step):
         """The three complex-step ElementSets of element_cs_dx (end B x, y, z), the last geometry's
         kept for every BeamModel of the same beam: the beam solver and the internal loads linearise
-        at the same nodes and sections (3 sets of 3011 elements on the finest seed model, ~20 MB)."""
+        at the same nodes and sections (3 complex sets per geometry: only the last one is worth keeping)."""
         key = (self.elements.tobytes(), self.orientation.tobytes(), float(self.material.E),
                float(self.material.G), x.tobytes(), step,
                tuple((k, str(np.asarray(props[k]).dtype), np.asarray(props[k]).tobytes()) for k in sorted(props)))

@@ -101,7 +101,7 @@ class BeamSolver(om.ImplicitComponent):
         """(ElementSet, weights w, K_sys values, K_sys, P) of the current structure, rebuilt only when
         x_struct0, a section property or the hinge axis changed: the loads change in every coupled
         iteration, and the Newton solvers evaluate the residual 2-4 times per step (assembling
-        K_sys: ~9 ms on 3011 elements, the residual's products 0.3 ms). Not cached under complex step."""
+        K_sys costs far more than the residual's sparse products). Not cached under complex step."""
         key = None if self.under_complex_step else \
             b"".join(np.ascontiguousarray(inputs[name]).tobytes() for name in self._structure_inputs)
         if key is None or key != self._structure_key:

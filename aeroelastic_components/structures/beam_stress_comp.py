@@ -37,8 +37,8 @@ class BeamStress(om.ExplicitComponent):
     def setup_partials(self):
         ne, npt = self.options["n_elem"], self.options["n_points"]
         out = np.arange(ne * 2 * npt).reshape(ne, 2, npt)
-        # CSR (csr_partial.CsrPartial): the failure adjoint applies them (OpenMDAO's bincount on
-        # rows/cols is 3-4x slower)
+        # CSR (csr_partial.CsrPartial): the failure adjoint applies them (a compiled sparse product
+        # instead of OpenMDAO's bincount scatter over rows/cols)
         # loads: output (e, end, p) depends on load (e, end, k) for k = 0..5
         self._csr_loads = CsrPartial(np.repeat(out[..., None], 6, axis=3),
                                      12 * np.arange(ne)[:, None, None, None] + 6 * np.arange(2)[None, :, None, None]

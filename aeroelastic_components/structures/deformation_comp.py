@@ -14,7 +14,7 @@ class BeamDeformation(om.ExplicitComponent):
     """Per-node total translation |u| (m) and total rotation |theta| (rad), their maxima and the tip motion.
 
     Input ``u_struct`` (6 n_nodes,) node-major [ux, uy, uz, rx, ry, rz]. Outputs ``translation`` and
-    ``rotation`` (n_nodes,) (the seed's Figures 11-14 "total translation / rotation"),
+    ``rotation`` (n_nodes,) (the reference paper's Figures 11-14 "total translation / rotation"),
     ``max_translation`` and ``max_rotation`` (the largest node value: its partial is that of the
     node where the maximum sits), ``tip_displacement`` and ``tip_rotation`` (3,) of the last node.
     The derivative of |v| at v = 0 (the clamped root) is taken as 0.

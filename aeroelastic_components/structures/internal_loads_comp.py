@@ -62,7 +62,7 @@ class BeamInternalLoads(om.ExplicitComponent):
         out_rows = np.arange(12 * ne).reshape(ne, 12)
         self._xcols = np.concatenate([3 * els[:, :1] + np.arange(3), 3 * els[:, 1:] + np.arange(3)], axis=1)
         # CSR (csr_partial.CsrPartial): every adjoint of a stress, root or hinge response applies these
-        # (433 k entries w.r.t. u_struct on 3011 elements: 0.3 ms as CSR, 1.1 ms by OpenMDAO's bincount)
+        # (144 entries per element w.r.t. u_struct: a compiled CSR product, not OpenMDAO's bincount scatter)
         self._csr = {
             "u_struct": CsrPartial(np.repeat(out_rows, 12, axis=1), np.tile(m.dofs, (1, 12)), (12 * ne, m.n_dof)),
             "props": CsrPartial(out_rows, np.repeat(np.arange(ne), 12), (12 * ne, ne)),

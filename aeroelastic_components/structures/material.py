@@ -1,4 +1,4 @@
-"""Isotropic beam material (Nastran MAT1-like) and the seed's Al 2024 default."""
+"""Isotropic beam material (Nastran MAT1-like) and the reference paper's Al 2024 default."""
 import json
 import math
 from dataclasses import dataclass
@@ -47,7 +47,7 @@ def _seed_al2024():
 
 _T3 = _seed_al2024()
 
-#: Al 2024 annealed (2024-O) from the seed paper's Table 3 (E, G, nu, rho).
+#: Al 2024 annealed (2024-O) from the reference paper's Table 3 (E, G, nu, rho).
 #: Table 3 gives no strength; ``yield_stress`` = 75.8 MPa is the typical tensile yield
 #: strength of annealed 2024-O (ASM Handbook / MatWeb "Aluminum 2024-O": 75.8 MPa, 11 ksi).
 #: This is an ASSUMPTION (not from the paper); pass your own Material for a tempered alloy

@@ -1,4 +1,5 @@
-"""PBEAM-like section properties per element, their validation, and the seed's 'paper' preset.
+"""PBEAM-like section properties per element, their validation, and the "paper" preset
+(the reference paper's Tables 1-2).
 
 Planes as Nastran PBEAM/CBEAM: element x from node A to node B, element y along the
 component of the orientation vector v normal to x (default v = +x global, chordwise aft),
@@ -102,10 +103,10 @@ class BeamSection:
 
 
 def paper_section(layout, wing="wing", winglet="winglet"):
-    """The seed paper's Tables 1-2 (wing / winglet PBEAM) on the segments named ``wing``/``winglet``.
+    """The reference paper's Tables 1-2 (wing / winglet PBEAM) on the segments named ``wing``/``winglet``.
 
     Table ``shear_area_y`` -> shear_area_1 (plane 1, element y), ``shear_area_z`` -> shear_area_2.
-    The tables hold planform moments, not wing-box values (see the seed's note): the beam is
+    The tables hold planform moments, not wing-box values (see the reference paper's note): the beam is
     nearly rigid with them; use the wing-box section for design work.
     """
     seed = json.loads((Path(__file__).resolve().parents[1] / "presets" / "atr72_seed.json").read_text())

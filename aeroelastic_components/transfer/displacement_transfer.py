@@ -1,4 +1,4 @@
-"""Displacement transfer u_aero = G(x_aero0, x_struct0) u_struct (seed eq. 8)."""
+"""Displacement transfer u_aero = G(x_aero0, x_struct0) u_struct (paper eq. 8)."""
 import numpy as np
 
 from aeroelastic_components.transfer.transfer_component import TransferComponent

@@ -1,4 +1,4 @@
-"""Load transfer f_struct = G(x_aero0, x_struct0)^T f_aero (seed eq. 13), conservative with
+"""Load transfer f_struct = G(x_aero0, x_struct0)^T f_aero (paper eq. 13), conservative with
 ``DisplacementTransfer`` by construction (same G)."""
 import numpy as np
 

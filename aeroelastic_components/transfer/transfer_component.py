@@ -40,7 +40,7 @@ class TransferComponent(om.ExplicitComponent):
                                   "and default value of x_struct0")
         self.options.declare("coordinate_partials", default=True, types=bool,
                              desc="declare the partials w.r.t. x_aero0 and x_struct0 (shape design variables); "
-                                  "False for analyses skips their construction (0.2-0.3 s on the finest mesh)")
+                                  "False for analyses skips their construction (only totals read them)")
         self.options.declare("pattern_margin", default=2, types=int, lower=0,
                              desc="extra beam nodes on each side of the reference attachment window")
 

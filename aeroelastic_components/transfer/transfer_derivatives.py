@@ -55,8 +55,8 @@ def _imaginary_part(blocks, aero_layout, beam_layout):
 class ContractionMap:
     """D with (values of a coordinate partial on its declared sparsity) = D @ v, kept as COO:
     (place in the sparsity, entry of v, value), duplicates summed by the product
-    (contraction_kernel.coo_matvec). Assembling D as CSR cost 20 ms per geometry on the finest seed
-    model, for a map used once per flight point."""
+    (contraction_kernel.coo_matvec). Assembling D as CSR would sort and sum its entries once per
+    geometry, for a map used once per flight point."""
 
     def __init__(self, place, col, val, shape):
         self.place, self.col, self.val, self.shape = place, col, val, shape
@@ -70,8 +70,8 @@ def _complex_step_builds(x_aero0, x_struct0, real_blocks, perturbations, args):
     start (n_pass + 1,) and the concatenated rows, cols, vals (pass k at start[k]:start[k + 1]):
     i STEP added to coordinate j of every aero point (nodes None) or of the beam nodes in the
     boolean mask nodes. The rigid link and the local spline run all builds of a surface in one
-    compiled call (attachment_kernel.complex_step_passes; the 21 builds and their nonzeros
-    58 -> 24 ms on the finest seed model); the global spline (flexible attachments) builds each
+    compiled call (attachment_kernel.complex_step_passes: no Python loop over the 21 builds and
+    their nonzeros); the global spline (flexible attachments) builds each
     through transfer_matrix."""
     aero_layout, beam_layout = args[0], args[1]
     if any(blk.depends is None for blk in real_blocks.values()):

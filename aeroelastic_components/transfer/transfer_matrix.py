@@ -1,9 +1,9 @@
 """Interpolation matrix G between the beam line and the aerodynamic corner grids.
 
-    u_aero.ravel() = G @ u_struct            (seed eq. 8,  Nastran {u_k} = [G_kg]{u_g})
-    f_struct       = G.T @ f_aero.ravel()    (seed eq. 13, {F_g} = [G_kg]^T {F_k})
+    u_aero.ravel() = G @ u_struct            (paper eq. 8,  Nastran {u_k} = [G_kg]{u_g})
+    f_struct       = G.T @ f_aero.ravel()    (paper eq. 13, {F_g} = [G_kg]^T {F_k})
 
-so the aerodynamic forces and the structural loads do the same virtual work (seed
+so the aerodynamic forces and the structural loads do the same virtual work (paper
 eq. 11) by construction. G is a scipy.sparse CSR matrix of shape
 (3 n_points, 6 n_nodes) in the layouts of ``aeroelastic_components.common.layout``.
 Each aero surface is attached only to the beam segment of the same name.
@@ -18,7 +18,7 @@ Two methods
     for r), and the point hangs on a rigid arm d = P - Q:  u_P = t + r x d.
 ``beam_spline``
     Nastran SPLINE2 (infinite beam spline; Rodden, Harder & Bellinger, MSC
-    Aeroelastic User's Guide, spline theory; seed section 6). Per surface the spline
+    Aeroelastic User's Guide, spline theory; paper section 6). Per surface the spline
     axis e_s is the line through the segment's first and last node. The spline
     plane contains e_s and the free stream x (CAERO1 chords are streamwise), its
     chordwise axis is e_c = unit(x - (x.e_s) e_s) and its normal n = e_c x e_s.
