@@ -8,15 +8,15 @@ Totals after a design change (Newton linearised with stale external partials) mu
 fresh problem built at the new design. Newton's norm measures the displacement-transfer residual
 against the semi-span (norm_refs): one Newton step per design on the finest seed model.
 """
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
 from aeroelastic_components.aerodynamics import vortex_kernels, vortex_lattice_solver
-from aeroelastic_components.coupling.static_model import FlightPoint
+from aeroelastic_components.coupling.coupled import CouplingOptions
+from aeroelastic_components.coupling.static_model import FlightPoint, ModelDefinition, build_problem
+from aeroelastic_components.geometry.planform import BeamMesh
+from aeroelastic_components.presets.atr72 import atr72_wing, atr72_winglet
 
 from tests.coupling.opt_models import coarse_definition, model_problem
 
@@ -102,20 +102,40 @@ def test_newton_norm_measures_u_aero_relative_to_the_semi_span():
     assert_near_equal(norm, expected, 1e-12)
 
 
+def _finest_seed_problem():
+    """The reference paper's finest model (0.005 m elements: 3011; 15 x 90 + 15 x 30 boxes: 1800), wing
+    box, SOL 144 coupling, beam spline, cant 45 deg, case 3, built for shape derivatives as for an
+    optimisation (the model of benchmarks/bench_totals.py)."""
+    d = ModelDefinition(wing=atr72_wing("fine", twist_deg=(0.0,) * 6), winglet=atr72_winglet("fine", cant_deg=45.0),
+                        beam_mesh=BeamMesh(element_size=0.005), section="wingbox",
+                        solver=CouplingOptions(coupling="linear", transfer="beam_spline", linear_solver="lbgs"))
+    return build_problem(d, [FlightPoint("case3", alpha_deg=8.0, mach=0.4, q=11348.4)], geometry_partials=True)
+
+
+def _set_design(prob, k, base):
+    """Design k near the start, as an optimiser's iterate: shape, structure and Mach move, so the AIC
+    and its LU, G and the beam factorisation are all rebuilt."""
+    s = 0.01 * (k + 1)
+    prob.set_val("twist_cp", np.linspace(1.0, -1.0, 6) * 10.0 * s)
+    prob.set_val("cant", 45.0 + 100.0 * s)
+    prob.set_val("winglet_twist", 50.0 * s)
+    prob.set_val("t_skin", base["t_skin"] * (1.0 + s))
+    prob.set_val("t_spar", base["t_spar"] * (1.0 + s))
+    prob.set_val("case3.mach", 0.4 + 0.5 * s)
+
+
 def test_one_newton_step_per_design_on_the_finest_seed_model():
     """The linear formulation is linear in the states: one Newton step must do, whatever the design.
-    On the finest seed model (3011 elements, 1800 boxes) the u_aero residual the beam's round-off
-    leaves after that step was 0.9-2.0e-7 m in norm, at atol 1e-7: Newton took 3, 4, 6 and 1
-    iterations for these four designs. Measured against the semi-span it is ~1e-8."""
-    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
-    import bench_totals
-    prob, _ = bench_totals.build(0.005, "fine", "rev", "lbgs")
+    On the finest model (3011 elements, 1800 boxes) the u_aero residual the beam's round-off leaves
+    after that step is up to ~2e-7 m in norm, at atol 1e-7: with an absolute norm Newton took 3, 4,
+    6 and 1 iterations for these four designs. Measured against the semi-span it is ~1e-8."""
+    prob = _finest_seed_problem()
     prob.run_model()
     newton = prob.model._get_subsystem("model.case3.coupled").nonlinear_solver
-    base = bench_totals.sizing_base(prob)
+    base = {name: prob.get_val(name).copy() for name in ("t_skin", "t_spar")}
     iterations = []
     for k in range(4):
-        bench_totals.set_design(prob, k, base)
+        _set_design(prob, k, base)
         prob.run_model()
         iterations.append(newton._iter_count)
     print(f"\nNewton iterations per design: {iterations}")

@@ -112,7 +112,7 @@ def test_points_on_beam_nodes_follow_one_branch(method):
     must take the same branch; along a rigid rotation of the winglet about the fold line (a cant
     change), where G is smooth, both equal central differences."""
     from aeroelastic_components.transfer import TransferDerivatives, transfer_matrix
-    from transfer_meshes import _rot_x
+    from tests.transfer.transfer_meshes import _rot_x
 
     def model(cant):
         return make_wing_winglet(cant, n_chord=5, n_span_wing=8, n_span_winglet=4, n_el_wing=4,
