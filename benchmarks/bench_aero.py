@@ -1,19 +1,21 @@
 """Benchmark of the vortex lattice (aerodynamics/): AIC with mirror image, LU, solve, total, memory.
 
-Meshes: the seed's two aero meshes (ATR 72 half wing 10 x 60 + winglet 10 x 20 = 600 + 200 boxes;
+Meshes: the reference paper's two aero meshes (ATR 72 half wing 10 x 60 + winglet 10 x 20 = 600 + 200 boxes;
 15 x 90 + 15 x 30 = 1350 + 450) and a larger one (25 x 150 + 25 x 50 = 5000 boxes), winglet at 45 deg
 cant, Mach 0.4. Wall times: median of 3 runs after a warm-up (numba compile excluded).
 Peak memory: tracemalloc peak of one full analysis (numpy allocations) and the process max RSS.
-Run: python benchmarks/bench_aero.py
+Run: python benchmarks/bench_aero.py [--markdown FILE]
 """
 import resource
 import statistics
+import sys
 import time
 import tracemalloc
 
 import numpy as np
 import scipy.linalg
 
+import bench_markdown
 from aeroelastic_components.common.layout import AeroLayout, AeroSurface
 from aeroelastic_components.aerodynamics.box_geometry import box_corner_indices
 from aeroelastic_components.aerodynamics import vortex_kernels as vk
@@ -62,8 +64,8 @@ def median_time(fn, n=3):
     return statistics.median(ts)
 
 
-def main():
-    cases = [("seed coarse", 10, 60, 20), ("seed fine", 15, 90, 30), ("large", 25, 150, 50)]
+def main(markdown=None):
+    cases = [("paper coarse", 10, 60, 20), ("paper fine", 15, 90, 30), ("large", 25, 150, 50)]
     lay, x = atr72_mesh(2, 4, 2)
     analysis(lay, x)                           # warm-up: numba compile / cache load
     geom = validate_aero_mesh(lay, x)
@@ -71,6 +73,9 @@ def main():
                              box_corner_indices(lay).astype(np.int64), lay.n_points)
     print(f"{'mesh':12s} {'boxes':>11s} {'check':>7s} {'AIC':>7s} {'LU':>7s} {'solve':>7s} {'dAIC.G':>7s} "
           f"{'total':>7s} {'peak MB':>8s}")
+    md = bench_markdown.Table("", [("mesh", None), ("boxes", None), ("check s", ".3f"), ("AIC s", ".3f"),
+                                   ("LU s", ".3f"), ("solve s", ".4f"), ("dAIC.G s", ".3f"), ("total s", ".3f"),
+                                   ("peak MB", ".1f")])
     for name, nc, ns, nws in cases:
         lay, x = atr72_mesh(nc, ns, nws)
         geom = validate_aero_mesh(lay, x)
@@ -89,6 +94,7 @@ def main():
                                                                  sigma, True, corners, lay.n_points))
             der = f"{t_der:7.3f}"
         else:
+            t_der = "n/a"
             der = "    n/a"   # dense (n_boxes x 3 n_points) derivative: 0.6 GB at 5000 boxes, not run here
         t_tot = median_time(lambda: analysis(lay, x))
         tracemalloc.start()
@@ -98,11 +104,17 @@ def main():
         boxes = f"{lay.surfaces[0].n_boxes}+{lay.surfaces[1].n_boxes}"
         print(f"{name:12s} {boxes:>11s} {t_check:7.3f} {t_aic:7.3f} {t_lu:7.3f} {t_solve:7.4f} {der} "
               f"{t_tot:7.3f} {peak:8.1f}")
+        md.add(name, boxes, t_check, t_aic, t_lu, t_solve, t_der, t_tot, peak)
     print(f"seconds; median of 3 after warm-up. 'check' = mesh validation (incl. crossing test), 'dAIC.G' = "
           f"geometry derivative kernel d(A Gamma)/dx (dense n_boxes x 3 n_points), 'total' = check + AIC + LU + "
           f"solve + loads + Trefftz. Max RSS of the process: "
           f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
+    md.notes = ("Median of 3 after a warm-up. check = mesh validation (incl. the crossing test), dAIC.G = the "
+                "geometry-derivative kernel d(A Gamma)/dx (dense n_boxes x 3 n_points; not run at 5000 boxes), "
+                "total = check + AIC + LU + solve + loads + Trefftz.")
+    bench_markdown.write(markdown, "Vortex lattice (bench_aero.py)", [md],
+                         intro="ATR 72 planform, winglet at 45 deg cant, Mach 0.4, mirror image")
 
 
 if __name__ == "__main__":
-    main()
+    main(markdown=bench_markdown.markdown_option()[0])

@@ -17,6 +17,7 @@ import time
 import tracemalloc
 from pathlib import Path
 
+import bench_markdown
 from aeroelastic_components.app.analysis import newton_iterations
 from aeroelastic_components.app.model_file import load_model
 from aeroelastic_components.app.paper_cases import (MODELS_DIR, model_definition, nastran_seconds, seed_cases,
@@ -54,7 +55,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--model", default=str(MODELS_DIR / "atr72_wingbox.toml"))
+    ap.add_argument("--markdown", metavar="FILE", help="also write the table as markdown (bench_markdown)")
     args = ap.parse_args(argv)
+    md = bench_markdown.Table("", [("elem size m", "g"), ("elements", "d"), ("boxes", None), ("setup s", ".3f"),
+                                   ("cold s", ".3f"), ("warm s", ".3f"), ("Newton it", "d"), ("peak MiB", ".1f"),
+                                   ("Nastran s", "g"), ("Nastran/warm", ".0f")])
     base = ModelDefinition.from_model(load_model(args.model))
     case3 = seed_cases()[2][2]
     nastran = nastran_seconds()
@@ -76,6 +81,10 @@ def main(argv=None):
         ref = nastran[(es, label)]
         print(f"{es:>9} {ne:>8} {label:>9} {setup:>8.3f} {cold:>8.3f} {warm:>8.3f} {iters:>9} {peak:>8.1f} "
               f"{ref:>9} {ref / warm:>12.0f}")
+        md.add(es, ne, label, setup, cold, warm, iters, peak, ref, ref / warm)
+    bench_markdown.write(args.markdown, "One coupled analysis (bench_coupled.py)", [md],
+                         intro=f"model {Path(args.model).name}, case 3 (alpha 8 deg, q 11348.4 Pa), medians of "
+                               f"{args.repeat}; Nastran s: the paper's Table 6, per run")
 
 
 if __name__ == "__main__":

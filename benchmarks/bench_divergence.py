@@ -1,19 +1,20 @@
-"""Benchmark of the static aeroelastic extras: divergence q and elastic/rigid lift slope, seed's ATR 72 models.
+"""Benchmark of the static aeroelastic extras: divergence q and elastic/rigid lift slope, ATR 72 models.
 
-For each of the seed's 6 models (Table 5 element sizes x section 8.2 box meshes; wing-box sections,
+For each of the reference paper's 6 models (Table 5 element sizes x section 8.2 box meshes; wing-box sections,
 locked winglet at 0 deg cant, Mach 0.4): build the SOL 144 operators (beam assembly + splu, spline,
 AIC + LU) and solve the divergence eigenproblem matrix-free with ARPACK (largest real part of
 C K^-1 B). Wall times are medians of N_RUNS after one warm-up (numba compilation excluded); peak
 memory is tracemalloc's peak over one build + eigen solve (numpy arrays included). Also prints the
-elastic/rigid CL_alpha ratio at the seed's two dynamic pressures and the paper-section q_div.
+elastic/rigid CL_alpha ratio at the paper's two dynamic pressures and the paper-section q_div.
 
-    python benchmarks/bench_divergence.py [--quick]
+    python benchmarks/bench_divergence.py [--quick] [--markdown FILE]
 """
 import statistics
 import sys
 import time
 import tracemalloc
 
+import bench_markdown
 from aeroelastic_components.geometry.planform import BeamMesh
 from aeroelastic_components.presets.atr72 import ELEMENT_SIZES_M, atr72_wing, atr72_winglet, load_seed
 from aeroelastic_components.stability.static_aeroelastic import StaticAeroelasticOperators
@@ -45,7 +46,7 @@ def run_once(d):
     return ops, res, t1 - t0, t2 - t1, count[0]
 
 
-def main(quick=False):
+def main(quick=False, markdown=None):
     seed = load_seed()["flight_conditions_table4"]
     q_sl, q_7k = seed["q_sea_level"], seed["q_7000m"]
     sizes = ELEMENT_SIZES_M[:1] if quick else ELEMENT_SIZES_M
@@ -67,21 +68,27 @@ def main(quick=False):
             rows.append((boxes, h, ops.beam.layout.n_elements, ops.n_boxes, ops.n_dof,
                          statistics.median(r[2] for r in runs), statistics.median(r[3] for r in runs), runs[-1][4],
                          peak, res.q_div, res.method, rigid, ratios, t_ls, res.timings))
-    print(f"Divergence (SOL 144 linear operators, Mach {MACH}, wing box, locked winglet at 0 deg), median of {N_RUNS}")
-    print("| boxes  | elem. size m | elements | boxes | dofs  | build s | eigen s | matvecs | peak MB | q_div Pa  "
-          "| CLa rigid /rad | ratio q=11348 | ratio q=4604 | 3 lift slopes s |")
-    print("|--------|-------------:|---------:|------:|------:|--------:|--------:|--------:|--------:|----------:"
-          "|---------------:|--------------:|-------------:|----------------:|")
+    title = f"Divergence (SOL 144 linear operators, Mach {MACH}, wing box, locked winglet at 0 deg), median of {N_RUNS}"
+    print(title)
+    table = ["| boxes  | elem. size m | elements | boxes | dofs  | build s | eigen s | matvecs | peak MB | q_div Pa  "
+          "| CLa rigid /rad | ratio q=11348 | ratio q=4604 | 3 lift slopes s |",
+             "|--------|-------------:|---------:|------:|------:|--------:|--------:|--------:|--------:|----------:"
+          "|---------------:|--------------:|-------------:|----------------:|"]
     for r in rows:
-        print(f"| {r[0]:6s} | {r[1]:12.3f} | {r[2]:8d} | {r[3]:5d} | {r[4]:5d} | {r[5]:7.3f} | {r[6]:7.3f} | "
+        table.append(f"| {r[0]:6s} | {r[1]:12.3f} | {r[2]:8d} | {r[3]:5d} | {r[4]:5d} | {r[5]:7.3f} | {r[6]:7.3f} | "
               f"{r[7]:7d} | {r[8]:7.1f} | {r[9]:9.6g} | {r[11]:14.4f} | {r[12][0]:13.5f} | {r[12][1]:12.5f} | "
               f"{r[13]:15.3f} |")
+    print("\n".join(table))
     t = rows[-1][14]
-    print("finest model, build breakdown (last run, s): " + ", ".join(f"{k} {v:.3f}" for k, v in t.items()))
+    notes = ["finest model, build breakdown (last run, s): " + ", ".join(f"{k} {v:.3f}" for k, v in t.items())]
     for boxes, h in (("coarse", 0.025), ("fine", sizes[-1])):
         res = run_once(definition(boxes, h, section="paper"))[1]
-        print(f"paper sections (Tables 1-2), {boxes} boxes, {h} m: {res.text}")
+        notes.append(f"paper sections (Tables 1-2), {boxes} boxes, {h} m: {res.text}")
+    print("\n".join(notes))
+    bench_markdown.write(markdown, "Divergence (bench_divergence.py)", ["\n".join(table), "\n\n".join(notes)],
+                         intro=title)
 
 
 if __name__ == "__main__":
-    main(quick="--quick" in sys.argv)
+    path, argv = bench_markdown.markdown_option()
+    main(quick="--quick" in argv, markdown=path)

@@ -1,16 +1,18 @@
-"""Benchmark of the structural beam: assembly + factorisation + solve for the seed's meshes (Table 5).
+"""Benchmark of the structural beam: assembly + factorisation + solve for the reference paper's meshes
+(Table 5) and a 30 000-element one.
 
 One beam line root -> winglet tip (13.5 m wing + 1.5 m winglet at 30 deg cant, fold hinge spring),
 wing-box sections from the tapered chord. Prints the median of N_RUNS wall times per phase and the
 peak traced memory (tracemalloc) of one assemble + factorise + solve.
 
-    python benchmarks/bench_structures.py
+    python benchmarks/bench_structures.py [--markdown FILE]
 """
 import time
 import tracemalloc
 
 import numpy as np
 
+import bench_markdown
 from aeroelastic_components.common.layout import BeamLayout, BeamSegment
 from aeroelastic_components.structures import AL2024, BeamModel, SECTION_KEYS, wingbox_section
 
@@ -75,8 +77,17 @@ def om_timing(n):
     return np.median(t_run), np.median(t_tot)
 
 
-def main():
+def main(markdown=None):
     h = np.array([1.0, 0.0, 0.0])
+    md = bench_markdown.Table("Beam alone (BeamModel)", [("elements", "d"), ("dofs", "d"), ("setup ms", ".1f"),
+                              ("assembly ms", ".2f"), ("factor ms", ".2f"), ("solve ms", ".2f"),
+                              ("total ms", ".2f"), ("us/elem", ".2f"), ("peak MB", ".1f"), ("tip uz m", ".4f")],
+                              notes=f"Median of {N_RUNS} runs; setup = sparsity pattern, once per layout; peak = "
+                                    "tracemalloc of one assembly + factorisation + solve.")
+    om_md = bench_markdown.Table("OpenMDAO: WingBoxSection -> BeamSolver", [("elements", "d"),
+                                 ("run_model ms", ".1f"), ("totals ms", ".1f")],
+                                 notes="Adjoint d(tip uz)/d(t_skin): linearize incl. x_struct0 partials + one "
+                                       "factorisation reused in rev.")
     print(f"{'elements':>8} {'dofs':>7} {'setup ms':>9} {'assembly ms':>11} {'factor ms':>9} {'solve ms':>8} "
           f"{'total ms':>8} {'us/elem':>7} {'peak MB':>8} {'tip uz m':>9}")
     for n in SIZES:
@@ -97,6 +108,8 @@ def main():
         tot = med.sum()
         print(f"{n:8d} {lay.n_dof:7d} {1e3 * t_setup:9.1f} {1e3 * med[0]:11.2f} {1e3 * med[1]:9.2f} "
               f"{1e3 * med[2]:8.2f} {1e3 * tot:8.2f} {1e6 * tot / n:7.2f} {peak:8.1f} {u[-4]:9.4f}")
+        md.add(n, lay.n_dof, 1e3 * t_setup, 1e3 * med[0], 1e3 * med[1], 1e3 * med[2], 1e3 * tot, 1e6 * tot / n,
+               peak, u[-4])
     print(f"(median of {N_RUNS} runs; setup = sparsity pattern, once per layout; peak = tracemalloc of one "
           f"assembly + factorisation + solve)")
     print()
@@ -105,7 +118,11 @@ def main():
     for n in SIZES[:3]:
         t_run, t_tot = om_timing(n)
         print(f"{n:8d} {1e3 * t_run:12.1f} {1e3 * t_tot:10.1f}")
+        om_md.add(n, 1e3 * t_run, 1e3 * t_tot)
+    bench_markdown.write(markdown, "Beam (bench_structures.py)", [md, om_md],
+                         intro="One beam line root -> winglet tip (13.5 m + 1.5 m at 30 deg cant, fold hinge "
+                               "spring), wing-box sections, 10 kN spread over the nodes")
 
 
 if __name__ == "__main__":
-    main()
+    main(markdown=bench_markdown.markdown_option()[0])

@@ -1,6 +1,6 @@
 """Benchmark: total derivatives through the coupled static aeroelastic model vs one analysis.
 
-For the seed's 6 models (Table 5 element sizes 0.025 / 0.01 / 0.005 m x the coarse 10x60+10x20 and
+For the reference paper's 6 models (Table 5 element sizes 0.025 / 0.01 / 0.005 m x the coarse 10x60+10x20 and
 fine 15x90+15x30 box meshes), ATR 72 wing-box sections, linear (SOL 144) coupling, beam spline,
 cant 45 deg, one flight point (case 3: sea level, alpha 8 deg, Mach 0.4, q = 11348.4 Pa):
 
@@ -21,15 +21,16 @@ to that model). An OpenAeroStruct comparison runs only if ``import openaerostruc
 
 Coupled linear solver (``--solver``): 'lbgs' (the default of CouplingOptions: block Gauss-Seidel
 on the disciplines' own factorisations accelerated by GMRES, coupled_linear_solvers.LoopBlockGS:
-the loop's external-input products once per solve, not per sweep, array sweeps, 7 sweeps for the
-first response and 4-5 for the later ones, which reuse the earlier ones' Krylov vectors, none
-for a response whose seed is parallel to an earlier one's: lift and CL) or
+the loop's external-input products once per solve, not per sweep, array sweeps; the later
+responses' solves reuse the earlier ones' Krylov vectors and take fewer sweeps, and a response
+whose adjoint right-hand side is parallel to an earlier one's (lift and CL) takes none) or
 'direct' (one sparse LU of the assembled coupled Jacobian, reused by every solve; slower analyses
 on the 1800-box meshes because of the dense AIC block).
 
     python benchmarks/bench_totals.py [--quick] [--rev-only] [--solver=direct|lbgs|krylov|plain_bgs]
     python benchmarks/bench_totals.py --oas-only   (the OpenAeroStruct comparison alone)
     python benchmarks/bench_totals.py --breakdown  (where the finest model's reverse totals go)
+    (each also takes --markdown FILE: the tables as markdown, see bench_markdown.py)
     (--quick: the two 0.025 m models only; --rev-only: skip the forward totals, the slow column;
     --solver: the coupled group's linear solver, default lbgs)
 """
@@ -40,6 +41,7 @@ import time
 import numpy as np
 import openmdao.api as om
 
+import bench_markdown
 from aeroelastic_components.coupling.coupled import CouplingOptions
 from aeroelastic_components.geometry.planform import BeamMesh
 from aeroelastic_components.presets.atr72 import ELEMENT_SIZES_M, atr72_wing, atr72_winglet
@@ -111,7 +113,7 @@ def set_design_alpha(prob, k, base):
 
 
 def seed_models(quick=False):
-    """(element size m, lattice) of the seed's 6 models in table order (quick: the two 0.025 m ones)."""
+    """(element size m, lattice) of the paper's 6 models in table order (quick: the two 0.025 m ones)."""
     for h in ELEMENT_SIZES_M[:1] if quick else ELEMENT_SIZES_M:
         for boxes in ("coarse", "fine"):
             yield h, boxes
@@ -181,7 +183,11 @@ def bench(element_size, boxes, linear_solver, modes=("fwd", "rev", "auto")):
     return row
 
 
-def main(quick=False, linear_solver="lbgs", rev_only=False):
+def main(quick=False, linear_solver="lbgs", rev_only=False, markdown=None):
+    md = bench_markdown.Table("", [("elements", "d"), ("boxes", "d"), ("DVs", "d"), ("resp", "d"),
+                                   ("analysis s", ".3f"), ("fwd totals s", ".3f"), ("rev totals s", ".3f"),
+                                   ("fwd / analysis", ".2f"), ("rev / analysis", ".2f"), ("auto", None),
+                                   ("re-solve s", ".3f"), ("peak RSS MB", ".0f")])
     print(f"coupled linear solver: {linear_solver!r}; medians of {N_RUNS} optimiser iterations (new design, "
           f"analysis, totals)")
     print(f"{'elements':>8s} {'boxes':>6s} {'DVs':>4s} {'resp':>4s} {'analysis s':>10s} {'fwd s':>7s} {'rev s':>7s} "
@@ -191,6 +197,14 @@ def main(quick=False, linear_solver="lbgs", rev_only=False):
         print(f"{r['elements']:8d} {r['boxes']:6d} {r['n_dv']:4d} {r['n_resp']:4d} {r['analysis']:10.3f} "
               f"{r['fwd']:7.3f} {r['rev']:7.3f} {r['fwd'] / r['analysis']:7.2f} {r['rev'] / r['analysis']:7.2f} "
               f"{r['auto']:>5s} {r['resolve']:10.3f} {r['rss_mb']:11.0f}", flush=True)
+        fwd = "n/a" if rev_only else r["fwd"]
+        md.add(r["elements"], r["boxes"], r["n_dv"], r["n_resp"], r["analysis"], fwd, r["rev"],
+               "n/a" if rev_only else r["fwd"] / r["analysis"], r["rev"] / r["analysis"], r["auto"], r["resolve"],
+               r["rss_mb"])
+    bench_markdown.write(markdown, "Total derivatives (bench_totals.py)", [md],
+                         intro=f"Case 3, 20 design variables, 11 responses, linear solver {linear_solver!r}; medians "
+                               f"of {N_RUNS} optimiser iterations (a new design, run_model, compute_totals); "
+                               "re-solve = run_model after a change of alpha alone")
     try:
         import openaerostruct  # noqa: F401
     except ImportError:
@@ -206,7 +220,7 @@ def main(quick=False, linear_solver="lbgs", rev_only=False):
 # The lattices match; the structures do not (OAS: its tubular spar; us: the thin-walled wing box):
 # the comparison is of cost, with CL printed to show both solve a like problem. OAS runs with its
 # own default coupled solvers (NLBGS + Aitken, assembled direct linear solver), as its users get.
-# Sizes (nx, ny): OAS's dense VLM partials make the seed's 10 x 60 wing take > 15 min and 4.4 GB
+# Sizes (nx, ny): OAS's dense VLM partials make the paper's 10 x 60 wing take > 15 min and 4.4 GB
 # for OAS (killed), so the comparison runs on smaller lattices.
 RECT = dict(semi_span=13.5, chord=2.0, alpha=5.0, mach=0.4, v=136.1, rho=1.225)
 OAS_SIZES = ((4, 20), (6, 40))
@@ -277,13 +291,15 @@ def _oas_rectangular(nx, ny):
     return prob, "alpha", f"{pt}.CL", "wing.twist_cp"
 
 
-def oas_comparison():
+def oas_comparison(markdown=None):
     """Analysis and reverse-mode totals (what 'auto' picks: 4 responses < 11 DVs) of OpenAeroStruct and
     of this package on RECT: medians of N_RUNS optimiser iterations (twist and alpha changed, run_model,
     compute_totals) after a warm-up."""
     print(f"\nOpenAeroStruct comparison: rectangular wing {RECT['semi_span']} m x {RECT['chord']} m, "
           f"11 DVs, 4 responses")
     print(f"{'panels':>8s} {'code':>16s} {'CL':>8s} {'analysis s':>10s} {'rev s':>7s} {'rev/an':>7s}")
+    md = bench_markdown.Table("", [("panels", None), ("code", None), ("CL", ".4f"), ("analysis s", ".3f"),
+                                   ("rev totals s", ".3f"), ("rev / analysis", ".2f")])
     for nx, ny in OAS_SIZES:
         rows = {}
         for label, build_fn in (("openaerostruct", _oas_rectangular), ("this package", _ours_rectangular)):
@@ -297,13 +313,18 @@ def oas_comparison():
             rows[label] = (t_an, t_rev)
             print(f"{nx:>3d} x {ny:<3d} {label:>16s} {float(prob.get_val(cl_name)[0]):8.4f} {t_an:10.3f} "
                   f"{t_rev:7.3f} {t_rev / t_an:7.2f}", flush=True)
+            md.add(f"{nx} x {ny}", label, float(prob.get_val(cl_name)[0]), t_an, t_rev, t_rev / t_an)
         (a_oas, r_oas), (a_us, r_us) = rows["openaerostruct"], rows["this package"]
         print(f"{'':>8s} OpenAeroStruct / this package: analysis {a_oas / a_us:.1f}x, rev totals {r_oas / r_us:.1f}x")
+    bench_markdown.write(markdown, "Against OpenAeroStruct (bench_totals.py --oas-only)", [md],
+                         intro=f"Rectangular wing {RECT['semi_span']} m x {RECT['chord']} m, matching lattices and "
+                               f"beam element counts, 11 DVs, 4 responses; OpenAeroStruct with its tubular spar and "
+                               f"default coupled solvers, this package with the wing box; medians of {N_RUNS}")
 
 
 # --- where the reverse totals go ------------------------------------------------------------------
 
-def breakdown(element_size=ELEMENT_SIZES_M[-1], boxes="fine"):
+def breakdown(element_size=ELEMENT_SIZES_M[-1], boxes="fine", markdown=None):
     """The reverse totals of the finest model split by where the time goes: each component type's
     linearisation, the coupled loop's adjoint solves (how many, how many sweeps) and the rest
     (OpenMDAO's bookkeeping, the feed-forward products outside the loop). Medians over N_RUNS
@@ -342,19 +363,28 @@ def breakdown(element_size=ELEMENT_SIZES_M[-1], boxes="fine"):
     print(f"reverse totals, {elements} elements / {n_boxes} boxes, medians of {N_RUNS} optimiser iterations: "
           f"{total:.3f} s = {total / t_an:.2f} analyses ({t_an:.3f} s)")
     print(f"{'item':52s} {'s':>7s} {'share':>6s}")
+    md = bench_markdown.Table("", [("item", None), ("s", ".3f"), ("share %", ".0f")])
     for key, t in sorted(items.items(), key=lambda kv: -kv[1]):
         if t >= 0.002:
             label = key if not key.startswith("adjoint") else \
                 f"{key} ({int(np.median(n_solves))} solves, {int(np.median(n_sweeps))} sweeps)"
             print(f"{label:52s} {t:7.3f} {100 * t / total:5.0f} %")
+            md.add(label, t, 100 * t / total)
     rest = total - sum(items.values())
     print(f"{'the rest (bookkeeping, products outside the loop)':52s} {rest:7.3f} {100 * rest / total:5.0f} %")
+    md.add("the rest (bookkeeping, products outside the loop)", rest, 100 * rest / total)
+    bench_markdown.write(markdown, "Where the reverse totals go (bench_totals.py --breakdown)", [md],
+                         intro=f"{elements} elements / {n_boxes} boxes, medians of {N_RUNS} optimiser iterations: "
+                               f"{total:.3f} s = {total / t_an:.2f} analyses ({t_an:.3f} s)")
 
 
-if __name__ == "__main__" and "--breakdown" in sys.argv:
-    breakdown()
-elif __name__ == "__main__" and "--oas-only" in sys.argv:
-    oas_comparison()
-elif __name__ == "__main__":
-    solver = [a.split("=")[1] for a in sys.argv if a.startswith("--solver=")]
-    main(quick="--quick" in sys.argv, linear_solver=solver[0] if solver else "lbgs", rev_only="--rev-only" in sys.argv)
+if __name__ == "__main__":
+    MARKDOWN, ARGV = bench_markdown.markdown_option()
+    if "--breakdown" in ARGV:
+        breakdown(markdown=MARKDOWN)
+    elif "--oas-only" in ARGV:
+        oas_comparison(markdown=MARKDOWN)
+    else:
+        solver = [a.split("=")[1] for a in ARGV if a.startswith("--solver=")]
+        main(quick="--quick" in ARGV, linear_solver=solver[0] if solver else "lbgs", rev_only="--rev-only" in ARGV,
+             markdown=MARKDOWN)

@@ -1,17 +1,17 @@
 """Aerodynamic actuation of the folding winglet: twist so that the actuator's hinge moment is small.
 
-The seed's idea: let the air loads hold (or move) the winglet instead of a heavy actuator. The
-hinge moment (moment of the winglet's air loads about the fold line, positive when it tends to
+The reference paper's idea: let the air loads hold (or move) the winglet instead of a heavy actuator.
+The hinge moment (moment of the winglet's air loads about the fold line, positive when it tends to
 increase the cant) is what the actuator must hold. Multipoint problem over a cant schedule
 (0, 30, 60 deg: one StaticAeroelasticModel per cant, sharing the twist design variables) and the
-seed's four flight cases (Table 4 / section 9: alpha 3 and 8 deg at sea level and 7000 m, Mach 0.4):
+paper's four flight cases (Table 4 / section 9: alpha 3 and 8 deg at sea level and 7000 m, Mach 0.4):
 
     minimise   sum over cants and cases of (hinge_moment / H_ref)^2,   H_ref = the starting design's
                largest |hinge moment| (so the objective starts at <= 12)
     over       winglet_twist (deg) and the wing twist at the 3 inboard of 4 control points (deg;
                with --twist-mode twisting all 4)
     subject to failure <= 0 at every cant and case: KS of 1.5 von Mises / yield - 1, 2024-T3 yield
-               345 MPa (the seed's annealed AL2024 has 75.8 MPa)
+               345 MPa (the paper's annealed AL2024 has 75.8 MPa)
                lift >= the starting design's lift at every cant and case (the twist must not buy
                a small hinge moment by simply unloading the wing)
 
@@ -19,7 +19,7 @@ Linear (SOL 144) coupling, beam spline, locked hinge (the actuator holds the fol
 model (geometry.planform.WingletPlanform.twist_mode):
   'incidence' (default): an all-moving winglet on a streamwise fold line; the wing tip twist stays
       0 (a twisted tip chord would leave the fold line and the surfaces cross at some cants);
-  'twisting' (--twist-mode twisting): the seed's twisting winglet, its twist growing from 0 at the
+  'twisting' (--twist-mode twisting): the paper's twisting winglet, its twist growing from 0 at the
       fold line, which runs along the twisted wing tip chord: the surfaces never cross, so the cant
       schedule reaches 90 deg (0, 30, 60, 90) and the tip twist is a design variable too.
 The design-variable count (4-5) is below the response count (25-33), so setup(mode='auto') picks
@@ -185,9 +185,9 @@ def main(wing_boxes=(4, 20), winglet_boxes=(4, 6), element_size=0.1, maxiter=60,
 
 if __name__ == "__main__":
     import argparse
-    parser = argparse.ArgumentParser(description="minimum hinge moment over a cant schedule and the seed's cases")
+    parser = argparse.ArgumentParser(description="minimum hinge moment over a cant schedule and the paper's cases")
     parser.add_argument("--twist-mode", default="incidence", choices=("incidence", "twisting"),
-                        help="the winglet model (default incidence: all-moving; twisting: the seed's twisting winglet)")
+                        help="the winglet model (default incidence: all-moving; twisting: the paper's twisting winglet)")
     parser.add_argument("--plot", metavar="DIR", help="write the hinge moment vs cant (start, optimum) as PNG into DIR")
     args = parser.parse_args()
     main(twist_mode=args.twist_mode, plot=args.plot)

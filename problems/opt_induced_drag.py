@@ -9,7 +9,7 @@
     subject to cruise.lift   == its value for the starting design   (case 2: 7000 m, q = 4604.32 Pa)
                maneuver.lift == its value for the starting design   (case 3: sea level, q = 11348.4 Pa)
                maneuver.failure <= 0   KS of 1.5 von Mises / yield - 1: allowable = yield / 1.5,
-                                       2024-T3 yield 345 MPa (the seed's annealed AL2024 has 75.8 MPa)
+                                       2024-T3 yield 345 MPa (the paper's annealed AL2024 has 75.8 MPa)
                structural_mass <= 1.05 x the starting mass
 
 "Fixed lift" is formulated as an equality constraint with alpha a design variable (the optimiser

@@ -1,4 +1,4 @@
-"""Wing-box sizing of the ATR 72 wing + folding winglet at the seed's critical case 3.
+"""Wing-box sizing of the ATR 72 wing + folding winglet at the reference paper's critical case 3.
 
     minimise   structural_mass                        (wing box, half wing + winglet, kg)
     over       skin thickness at 5 control points, spar thickness at 3 control points along the
@@ -13,8 +13,8 @@ wing's bending-torsion deflection, which depends on the thicknesses being sized)
 rigid loads (the vortex lattice on the jig shape, loads fixed, structure only). The difference
 of the optimum masses is what the aeroelastic redistribution is worth.
 
-Material: the seed's Table 3 AL2024 is annealed (yield 75.8 MPa), under which the wing box at
-case 3 (about 390 MPa in the seed's sizing) cannot be sized sensibly; this script uses the same
+Material: the paper's Table 3 AL2024 is annealed (yield 75.8 MPa), under which the wing box at
+case 3 (about 390 MPa in the preset sizing) cannot be sized sensibly; this script uses the same
 elastic constants with the 2024-T3 yield stress 345 MPa (allowable 345 / 1.5 = 230 MPa).
 Note: KS with rho = 50 over all 8 n_elem recovery points is conservative by at most
 ln(8 n_elem) / 50 (about 0.17 on the failure index for 600 elements).
@@ -43,7 +43,7 @@ T_SKIN_START, T_SPAR_START = 25e-3, 15e-3     # a safe, heavy start (uniform thi
 
 
 def definition(boxes="coarse", element_size=0.025, wing_boxes=None, winglet_boxes=None, cant=0.0):
-    """The seed's wing + winglet with wing-box sections in 2024-T3; ``wing_boxes``/``winglet_boxes`` =
+    """The paper's wing + winglet with wing-box sections in 2024-T3; ``wing_boxes``/``winglet_boxes`` =
     (chordwise, spanwise) to reduce the lattice (tests), else the preset ``boxes``."""
     wing, winglet = atr72_wing(boxes), atr72_winglet(boxes, cant_deg=cant)
     if wing_boxes:

@@ -1,8 +1,8 @@
 """Coupled-solver study: the same static aeroelastic analysis solved by every coupled-solver choice.
 
-Models: the ATR 72 wing-box model file (``problems/models/atr72_wingbox.toml``) on the seed's
+Models: the ATR 72 wing-box model file (``problems/models/atr72_wingbox.toml``) on the paper's
 coarsest (0.025 m beam elements, 600 + 200 boxes) and finest (0.005 m, 1350 + 450 boxes) meshes.
-Cases: the seed's case 1 (alpha 3 deg, q = 11348.4 Pa) and case 3 (alpha 8 deg, same q), and a
+Cases: the paper's case 1 (alpha 3 deg, q = 11348.4 Pa) and case 3 (alpha 8 deg, same q), and a
 case near divergence: alpha 3 deg at q = 0.9 q_div, with q_div the model's SOL 144 divergence
 pressure (``static_aeroelastic.divergence_pressure``). Mach 0.4 throughout.
 
@@ -58,7 +58,7 @@ COUPLINGS = ("linear", "nonlinear")
 
 
 MESHES = {"coarse": (0.025, "coarse"), "fine": (0.005, "fine")}
-"""The seed's coarsest and finest models: (beam element size m, box mesh)."""
+"""The paper's coarsest and finest models: (beam element size m, box mesh)."""
 
 
 def seed_models(meshes=("coarse", "fine"), model_path=DEFAULT_MODEL):
