@@ -70,7 +70,7 @@ def main(quick=False, markdown=None):
                          peak, res.q_div, res.method, rigid, ratios, t_ls, res.timings))
     title = f"Divergence (SOL 144 linear operators, Mach {MACH}, wing box, locked winglet at 0 deg), median of {N_RUNS}"
     print(title)
-    table = ["| boxes  | elem. size m | elements | boxes | dofs  | build s | eigen s | matvecs | peak MB | q_div Pa  "
+    table = ["| mesh   | elem. size m | elements | boxes | dofs  | build s | eigen s | matvecs | peak MB | q_div Pa  "
           "| CLa rigid /rad | ratio q=11348 | ratio q=4604 | 3 lift slopes s |",
              "|--------|-------------:|---------:|------:|------:|--------:|--------:|--------:|--------:|----------:"
           "|---------------:|--------------:|-------------:|----------------:|"]

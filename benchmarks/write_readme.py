@@ -6,7 +6,7 @@ beside them, and assembles the files into benchmarks/README.md. Nothing in READM
 hand except the short introduction below; re-run this script to refresh the figures.
 
     python benchmarks/write_readme.py [--quick] [--only NAME ...] [--keep DIR] [--note TEXT]
-    python benchmarks/write_readme.py --from DIR [--note TEXT]     (assemble saved output, run nothing)
+    python benchmarks/write_readme.py --from DIR [--quick] [--note TEXT]   (assemble saved output, run nothing)
 
 --quick   the small variants (coarse models, fewer repeats): minutes instead of most of an hour
 --only    run only these benchmarks (names as in BENCHMARKS); the others are left out of README.md
@@ -97,8 +97,9 @@ def section(name, script, args, md, console, note):
     return f"### {script}\n\n{header}\n\n```\n{console.rstrip()}\n```\n"
 
 
-def update_top_readme(coupled_md, path=HERE.parent / "README.md"):
-    """Put bench_coupled's header line and table (without its title) between the README's markers."""
+def update_top_readme(coupled_md, note="", path=HERE.parent / "README.md"):
+    """Put bench_coupled's header line and table (without its title), and the run's note, between the
+    README's markers."""
     start, end = "<!-- bench_coupled:start -->", "<!-- bench_coupled:end -->"
     text = path.read_text()
     if start not in text or end not in text:
@@ -107,7 +108,8 @@ def update_top_readme(coupled_md, path=HERE.parent / "README.md"):
     body = coupled_md.split("\n", 2)[2].strip() if coupled_md.startswith("### ") else coupled_md.strip()
     head, rest = text.split(start, 1)
     tail = rest.split(end, 1)[1]
-    path.write_text(f"{head}{start}\n{body}\n{end}{tail}")
+    note = f"\n\n_{note}_" if note else ""
+    path.write_text(f"{head}{start}\n{body}{note}\n{end}{tail}")
     print(f"[write_readme] updated the bench_coupled table in {path}")
 
 
@@ -166,7 +168,7 @@ def main(argv=None):
         sections.append(section(name, script, run_args, md, console, note))
     coupled = workdir / "coupled.md"
     if not args.no_top_readme and coupled.exists() and (not args.only or "coupled" in args.only):
-        update_top_readme(coupled.read_text())
+        update_top_readme(coupled.read_text(), args.note)
     parts.append("What is measured (" + ("quick variants" if args.quick else "full runs") + "):\n\n"
                  + "\n".join(listing) + "\n")
     parts.append("Coupled-solver study (iterations and residual histories, not times): "
