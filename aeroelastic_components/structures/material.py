@@ -53,4 +53,4 @@ _T3 = _seed_al2024()
 #: This is an ASSUMPTION (not from the paper); pass your own Material for a tempered alloy
 #: (2024-T3 yields at ~345 MPa).
 AL2024 = Material(E=float(_T3["E"]), G=float(_T3["G"]), nu=float(_T3["nu"]), rho=float(_T3["rho"]),
-                  yield_stress=75.8e6, name="Al2024-O (seed Table 3)")
+                  yield_stress=75.8e6, name="Al2024-O (paper Table 3)")
