@@ -8,8 +8,9 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
-from openmdao.core.analysis_error import AnalysisError
+from openmdao.api import AnalysisError
 
+from aeroelastic_components.solvers.openmdao_adapter import iteration_count, subsystem
 from aeroelastic_components.coupling.static_model import FlightPoint, ModelDefinition, build_problem
 
 POINT = "point"
@@ -37,7 +38,7 @@ def collect(prob, name, rigid=False):
     def val(key, units=None):
         return prob.get_val(f"{name}.{key}", units=units)
 
-    geo = prob.model._get_subsystem("model").folding_wing
+    geo = prob.model.model.folding_wing
     has_wl = geo.winglet is not None
     out = {
         "CL": float(val("CL")[0]), "CDi": float(val("CDi")[0]), "CM": float(val("CM")[0]),
@@ -73,15 +74,15 @@ def collect(prob, name, rigid=False):
 
 def newton_iterations(prob, name):
     """Nonlinear iterations of the coupled loop of point ``name`` in the last run (0 for rigid)."""
-    sub = (prob.model._get_subsystem(f"model.{name}.coupled")
-           or prob.model._get_subsystem(f"model.{name}.trim.coupled"))      # a lift-trimmed point
-    return int(getattr(sub.nonlinear_solver, "_iter_count", 0))
+    sub = (subsystem(prob.model, f"model.{name}.coupled")
+           or subsystem(prob.model, f"model.{name}.trim.coupled"))      # a lift-trimmed point
+    return iteration_count(sub.nonlinear_solver)
 
 
 def trim_iterations(prob, name):
     """Trim Newton iterations of a lift-trimmed point ``name`` in the last run (None if untrimmed)."""
-    trim = prob.model._get_subsystem(f"model.{name}.trim")
-    return None if trim is None else int(trim.nonlinear_solver._iter_count)
+    trim = subsystem(prob.model, f"model.{name}.trim")
+    return None if trim is None else iteration_count(trim.nonlinear_solver)
 
 
 def static_aeroelastic_extras(d, point, q):

@@ -31,6 +31,7 @@ from aeroelastic_components.coupling.static_model import (FlightPoint, ModelDefi
                                                           set_flight_points)
 from aeroelastic_components.geometry.planform import CANT_RANGE_DEG, TWIST_LIMIT_DEG
 from aeroelastic_components.presets.atr72 import load_seed
+from aeroelastic_components.solvers.openmdao_adapter import DOEDriverHooks, linear_vectors, nonlinear_vectors
 
 DEFAULT_MODEL = MODELS_DIR / "atr72_wingbox.toml"
 
@@ -81,7 +82,7 @@ def check_designs(designs):
     return arr
 
 
-class SweepDOEDriver(om.DOEDriver):
+class SweepDOEDriver(DOEDriverHooks):
     """``om.DOEDriver`` that restarts each case from one state, records bad designs, prints progress.
 
     - before each case the model's outputs (states included) are reset to their values at the
@@ -89,68 +90,58 @@ class SweepDOEDriver(om.DOEDriver):
     - a ``ValueError`` of the model (a bad design, e.g. twist beyond the geometry's limit) is
       raised again as ``om.AnalysisError``: the DOEDriver records it as a failed case
       (``success = 0``, ``msg`` = the traceback, whose last line is the reason) and goes on;
-    - the case's success flag and message go to the recorder (``_get_recorder_metadata``);
+    - the case's success flag and message go to the recorder (DOEDriverHooks);
     - after each case it calls ``progress`` with a line ``case k/n (failed) elapsed ETA``.
 
     Options (besides DOEDriver's): ``n_cases`` (int, cases of the whole sweep, for the ETA) and
     ``progress`` (callable taking a str, or None for silence).
     """
 
-    def _declare_options(self):
-        super()._declare_options()
-        self.options.declare("n_cases", types=int, default=0, desc="number of cases of the whole sweep (ETA)")
-        self.options.declare("progress", default=print, allow_none=True, desc="callable(str) for progress lines")
+    def add_options(self, options):
+        options.declare("n_cases", types=int, default=0, desc="number of cases of the whole sweep (ETA)")
+        options.declare("progress", default=print, allow_none=True, desc="callable(str) for progress lines")
 
-    def _setup_driver(self, problem):
-        super()._setup_driver(problem)
+    def on_setup(self, problem):
         self._initial_outputs = None
         self._t_start = None
         self._n_done = 0
         self._n_failed = 0
 
-    def _run_solve_nonlinear(self):
+    def solve_case(self, run):
         try:
-            return super()._run_solve_nonlinear()
+            return run()
         except ValueError as err:
             raise om.AnalysisError(f"bad design: {err}") from err
 
-    def _get_recorder_metadata(self, case_name):
-        # OpenMDAO 3.45's DOEDriver computes success/msg per case (self._metadata) but its
-        # recorder metadata is the default {success: 1, msg: ''}: a failed case would be
-        # recorded as a success. Record the case's own flag and message.
-        meta = super()._get_recorder_metadata(case_name)
-        if getattr(self, "_metadata", None):
-            meta.update(self._metadata)
-        return meta
-
-    def _run_case(self, case):
-        outputs = self._problem().model._outputs
+    def before_case(self, case):
+        model = self.driven_problem.model
+        outputs = nonlinear_vectors(model)[0]
         if self._initial_outputs is None:
             self._initial_outputs = outputs.asarray(copy=True)
             self._t_start = time.perf_counter()
         else:
             outputs.set_val(self._initial_outputs)
         # the linear solvers start from the last d_outputs (LinearBlockGS warm start): clear them too
-        model = self._problem().model
-        for vec in (model._doutputs, model._dresiduals, model._dinputs):
+        for vec in linear_vectors(model):
             vec.set_val(0.0)
-        super()._run_case(case)
+
+    def after_case(self, case):
         self._n_done += 1
-        self._n_failed += 0 if self._metadata["success"] else 1
+        self._n_failed += 0 if self.case_metadata["success"] else 1
         if self.options["progress"] is not None:
             self.options["progress"](self._progress_line())
 
     def _progress_line(self):
         parallel = bool(MPI and self.options["run_parallel"])
-        n_procs = self._problem_comm.size // self.options["procs_per_model"] if parallel else 1
-        color = self._color if parallel else 0
+        n_procs = self.problem_comm.size // self.options["procs_per_model"] if parallel else 1
+        color = self.case_color if parallel else 0
         total = self.options["n_cases"]
-        # cases i with i % n_procs == color run here (DOEDriver._parallel_generator)
+        # cases i with i % n_procs == color run here (DOEDriver's parallel case generator)
         mine = len(range(color, total, n_procs))
         elapsed = time.perf_counter() - self._t_start
         eta = elapsed / self._n_done * (mine - self._n_done) if mine else float("nan")
-        who = f"[rank {self._problem_comm.rank}] " if n_procs > 1 else ""
-        status = "ok" if self._metadata["success"] else "FAILED"
+        who = f"[rank {self.problem_comm.rank}] " if n_procs > 1 else ""
+        status = "ok" if self.case_metadata["success"] else "FAILED"
         eta_s = f"ETA {eta:6.1f} s" if mine else ""
         return (f"{who}DOE case {self._n_done}/{mine or '?'} {status:6s} ({self._n_failed} failed) "
                 f"elapsed {elapsed:6.1f} s {eta_s}")

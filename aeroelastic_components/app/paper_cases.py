@@ -9,10 +9,10 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-import openmdao.api as om
 
 from aeroelastic_components.app import paper_figures
 from aeroelastic_components.app.analysis import collect, newton_iterations
+from aeroelastic_components.solvers.openmdao_adapter import SqliteRecorderHooks
 from aeroelastic_components.geometry.planform import BeamMesh
 from aeroelastic_components.app.model_file import load_model
 from aeroelastic_components.presets.atr72 import BOX_MESHES, ELEMENT_SIZES_M, load_seed
@@ -25,7 +25,7 @@ RECORDED = ["*CL", "*CDi", "*lift", "*hinge_moment*", "*max_translation", "*max_
             "*failure", "*tip_displacement"]
 
 
-class StudyRecorder(om.SqliteRecorder):
+class StudyRecorder(SqliteRecorderHooks):
     """OpenMDAO's SqliteRecorder without the model-viewer data and without an fsync per metadata
     row (``PRAGMA synchronous = OFF``).
 
@@ -37,10 +37,8 @@ class StudyRecorder(om.SqliteRecorder):
     def __init__(self, filepath):
         super().__init__(filepath, record_viewer_data=False)
 
-    def _initialize_database(self, *args, **kwargs):
-        super()._initialize_database(*args, **kwargs)
-        if getattr(self, "connection", None) is not None:
-            self.connection.execute("PRAGMA synchronous = OFF")
+    def on_database(self, connection):
+        connection.execute("PRAGMA synchronous = OFF")
 
 
 def seed_cases(mach=0.4):

@@ -1,16 +1,17 @@
 """LoopNewton: Newton on the coupled loop that leaves out the partials only total derivatives read."""
 import numpy as np
-import openmdao.api as om
+
+from aeroelastic_components.solvers import openmdao_adapter as oma
 
 
 def fed_by(system):
     """Predicate on absolute input names: is the input's source an output of ``system`` (the loop)?"""
-    sources = system._problem_meta["model_ref"]()._conn_global_abs_in2out
+    sources = oma.connection_sources(system)
     own = system.pathname + "."
     return lambda abs_input: sources.get(abs_input, "").startswith(own)
 
 
-class LoopNewton(om.NewtonSolver):
+class LoopNewton(oma.NewtonHooks):
     """Newton whose linearisations skip the partials w.r.t. the loop's external inputs.
 
     A Newton step solves for the loop's own outputs: its matvec scope holds only the inputs the
@@ -21,30 +22,28 @@ class LoopNewton(om.NewtonSolver):
     whose partials keep their last values); during ``solve`` each gets the names of its inputs fed
     from outside the loop. On the seed's finest model that is the O(n^2) AIC-derivative kernel
     (the jig is external in the linear formulation) and the coordinate partials of the transfers
-    and the beam: a re-solve (new alpha) of a model built for shape derivatives 0.66 -> 0.24 s.
+    and the beam, the dominant costs of a re-solve (new alpha) of a model built for shape derivatives.
 
     Its convergence norm may divide chosen residuals by a reference (``norm_refs``): the loop passes
     the semi-span for the displacement transfer's residual u_aero - G u_struct (m), which holds the
-    round-off of the beam solve (~1e-9 of the deflection: 1e-7 m in norm on the finest seed model,
-    where Newton's atol 1e-7 sat on it and Newton spun 2-6 extra iterations after a design change).
+    round-off of the beam solve (~1e-9 of the deflection, which on a fine model reaches an absolute
+    atol in metres and would keep Newton iterating on round-off after a design change).
     The linear solvers' norms are not changed. A Newton around a loop that its own Newton converges
     (the trim: solve_subsystems) may measure only the residual it alone drives (``norm_only``: the
     balance's relative lift error); the others then hold the inner solver's tolerance and the
     round-off of the explicit outputs (element loads ~1e-6 N m), which an absolute atol cannot meet.
     """
 
-    def _declare_options(self):
-        super()._declare_options()
-        self.options.declare("norm_refs", default=None, types=(dict, type(None)),
-                             desc="{output path relative to the solver's group: reference}: that output's "
-                                  "residual is divided by it in the convergence norm")
-        self.options.declare("norm_only", default=None, types=(tuple, type(None)),
-                             desc="output paths relative to the solver's group whose residuals alone make up "
-                                  "the convergence norm (the others are converged by the subsystems' own "
-                                  "solvers: needs solve_subsystems)")
+    def add_options(self, options):
+        options.declare("norm_refs", default=None, types=(dict, type(None)),
+                        desc="{output path relative to the solver's group: reference}: that output's "
+                             "residual is divided by it in the convergence norm")
+        options.declare("norm_only", default=None, types=(tuple, type(None)),
+                        desc="output paths relative to the solver's group whose residuals alone make up "
+                             "the convergence norm (the others are converged by the subsystems' own "
+                             "solvers: needs solve_subsystems)")
 
-    def _setup_solvers(self, system, depth):
-        super()._setup_solvers(system, depth)
+    def on_setup(self, system):
         if self.options["norm_only"] is not None and not (
                 self.options["solve_subsystems"] and self.options["max_sub_solves"] >= self.options["maxiter"]):
             raise ValueError(f"LoopNewton on '{system.pathname}': norm_only needs solve_subsystems=True "
@@ -52,13 +51,14 @@ class LoopNewton(om.NewtonSolver):
         self._frozen = None
         self._weights = None
 
-    def _iter_get_norm(self):
+    def convergence_norm(self, norm):
+        """OpenMDAO's residual norm, or with ``norm_refs`` / ``norm_only`` the weighted one."""
         refs, only = self.options["norm_refs"] or {}, self.options["norm_only"]
-        if (not refs and only is None) or (only is not None and self._system().under_complex_step):
-            return super()._iter_get_norm()      # (no subsystem solves under complex step)
-        residuals = self._system()._residuals
+        if (not refs and only is None) or (only is not None and self.group.under_complex_step):
+            return norm                          # (no subsystem solves under complex step)
+        residuals = oma.nonlinear_vectors(self.group)[1]
         if self._weights is None:
-            own = self._system().pathname + "."
+            own = self.group.pathname + "."
             self._weights = np.ones(len(residuals)) if only is None else np.zeros(len(residuals))
             for name, start, stop in residuals.ranges():
                 local = name[len(own):]
@@ -67,19 +67,19 @@ class LoopNewton(om.NewtonSolver):
                 if local in refs:
                     self._weights[start:stop] = 1.0 / refs[local]
             if only is not None and not self._weights.any():
-                raise ValueError(f"LoopNewton on '{self._system().pathname}': norm_only {only} names no output")
+                raise ValueError(f"LoopNewton on '{self.group.pathname}': norm_only {only} names no output")
         return float(np.linalg.norm(residuals.asarray() * self._weights))
 
     def _external_inputs(self):
         """[(component, frozenset of its input names fed from outside the loop)], once per setup."""
         if self._frozen is None:
-            system = self._system()
+            system = self.group
             internal = fed_by(system)
             self._frozen = []
             for comp in system.system_iter(recurse=True):
-                if not hasattr(comp, "frozen_inputs") or not hasattr(comp, "_var_abs2meta"):
+                if not hasattr(comp, "frozen_inputs"):
                     continue
-                names = frozenset(abs_name[len(comp.pathname) + 1:] for abs_name in comp._var_abs2meta["input"]
+                names = frozenset(abs_name[len(comp.pathname) + 1:] for abs_name in oma.own_variables(comp, "input")
                                   if not internal(abs_name))
                 self._frozen.append((comp, names))
         return self._frozen

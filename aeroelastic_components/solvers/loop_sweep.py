@@ -1,19 +1,16 @@
 """The reverse block Gauss-Seidel sweep of the coupled loop as plain array operations.
 
-``LoopBlockGS`` runs one sweep per Krylov vector of an adjoint solve. Through OpenMDAO that
-sweep cost 4.2 ms on the seed's finest model (3011 elements, 1800 boxes), of which the two LU
-solves (AIC 1.15 ms, beam 0.6 ms) and the six sparse products with the loop's partials (0.4 ms)
-were half; the rest is the machinery around them (the rev transfers, scope filtering, a
-transposed view of each subjacobian per product). ``ReverseSweep`` does the same arithmetic on
-the loop's own vectors: the components' own ``_solve_linear`` (OpenMDAO's, so scaling and the
-explicit components' -1 diagonal are as in the library), the rev transfers as slice additions
-and the products with the subjacobians, transposed once per linearisation. It covers the sweeps
-of a solve but the last: the loop's own inputs in scope, the solve's right-hand side (first
-sweep) or none (Krylov sweeps); the products with the external inputs' partials stay in the
-last sweep, which OpenMDAO runs. 2.7 ms per sweep, the kernels and 0.2 ms of bookkeeping
-(benchmarks/bench_totals.py --breakdown: the finest model's 9 adjoint solves 0.44 -> 0.33 s);
-2.2 ms since the loop's own partials are applied without the zeros of their declared patterns
-and the beam solve is compiled (structures/sparse_lu.py).
+``LoopBlockGS`` runs one sweep per Krylov vector of an adjoint solve. Through OpenMDAO about half
+of such a sweep is the arithmetic (the two LU solves, AIC and beam, and the sparse products with
+the loop's partials); the rest is the machinery around it (the rev transfers, scope filtering, a
+transposed view of each subjacobian per product), repeated for every Krylov vector.
+``ReverseSweep`` does the same arithmetic on the loop's own vectors: the components' own linear
+solves (OpenMDAO's, so scaling and the explicit components' -1 diagonal are as in the library),
+the rev transfers as slice additions and the products with the subjacobians, transposed once per
+linearisation, the loop's own partials without the stored zeros of their declared patterns. It
+covers the sweeps of a solve but the last: the loop's own inputs in scope, the solve's
+right-hand side (first sweep) or none (Krylov sweeps); the products with the external inputs'
+partials enter the last sweep only (``last``). benchmarks/bench_totals.py --breakdown measures it.
 
 ``ReverseSweep.build`` returns None for a loop it does not cover (a subgroup with an iterative
 linear solver, src_indices, unit conversions or input scaling inside the loop, matrix-free
@@ -23,8 +20,8 @@ sweeps through OpenMDAO.
 import numpy as np
 import openmdao.api as om
 import scipy.sparse as sp
-from openmdao.jacobians.subjac import DenseSubjac
 
+from aeroelastic_components.solvers import openmdao_adapter as oma
 from aeroelastic_components.solvers.loop_newton import fed_by
 
 
@@ -32,7 +29,7 @@ def _components_in_order(group):
     """The components of ``group`` in execution order, through subgroups solved by a single
     pass (LinearRunOnce), or None if a subgroup iterates (its sweep is not one pass)."""
     comps = []
-    for sub in group._subsystems_myproc:
+    for sub in oma.local_subsystems(group):
         if isinstance(sub, om.Group):
             if not isinstance(sub.linear_solver, om.LinearRunOnce):
                 return None
@@ -49,17 +46,17 @@ def _transposed(subjac, n_rows, n_cols, to_phys):
     """The subjacobian's matrix (n_rows, n_cols) transposed, its columns times to_phys (n_rows,)
     or None: a view of the subjacobian's arrays when to_phys is None (dense, CSR / CSC), else a
     scaled copy; None for a subjacobian mapped through src_indices or a unit factor (not in a loop
-    this module covers). Views: a rebuild per linearisation copies nothing (33 -> 11 ms on the
-    finest seed model)."""
-    if getattr(subjac, "src_indices", None) is not None or getattr(subjac, "factor", None) is not None:
+    this module covers). Views: a rebuild per linearisation then copies nothing."""
+    parts = oma.subjac_parts(subjac)
+    if parts is None:
         return None
-    if isinstance(subjac, DenseSubjac):
-        mat_t = np.asarray(subjac.info["val"]).reshape(n_rows, n_cols).T
+    kind, val = parts
+    if kind == "dense":
+        mat_t = val.reshape(n_rows, n_cols).T
         return mat_t if to_phys is None else mat_t * to_phys[None, :]
-    val = subjac.info["val"]
-    if sp.issparse(val):                        # (CSR / CSC: the transpose is a view of its arrays)
+    if kind == "sparse":                        # (CSR / CSC: the transpose is a view of its arrays)
         return val.T if to_phys is None else (sp.diags(to_phys) @ val).T
-    data, rows, cols = subjac.as_coo_info()
+    data, rows, cols = val
     if to_phys is not None:
         data = data * to_phys[rows]
     return sp.csr_matrix((data, (cols, rows)), shape=(n_cols, n_rows))
@@ -68,8 +65,7 @@ def _transposed(subjac, n_rows, n_cols, to_phys):
 def _without_zeros(mat_t):
     """A sparse matrix without its stored zeros, if they are over a third of its entries (a copy:
     the loop's own partials are applied in every sweep). The transfers' partials are declared on
-    attachment windows widened by pattern_margin nodes: on the finest seed model G has 31 858
-    nonzeros of 209 574 declared entries."""
+    attachment windows widened by pattern_margin nodes, so most of G's declared entries are zero."""
     if not sp.issparse(mat_t) or np.count_nonzero(mat_t.data) > 2 * mat_t.nnz // 3:
         return mat_t
     mat_t = mat_t.copy()
@@ -79,14 +75,14 @@ def _without_zeros(mat_t):
 
 def _residual_to_physical(comp):
     """{output: (n,) factors from the scaled to the physical d_residuals} as the component's
-    ``_unscaled_context`` applies them in a reverse product, or None without residual scaling."""
-    if not comp._has_resid_scaling:
+    unscaled context applies them in a reverse product, or None without residual scaling."""
+    if not oma.has_residual_scaling(comp):
         return None
-    vec = comp._dresiduals
+    vec = oma.linear_vectors(comp)[1]
     saved = vec.asarray(copy=True)
     try:
         vec.set_val(1.0)
-        with comp._unscaled_context(residuals=[vec]):
+        with oma.unscaled(comp, residuals=[vec]):
             factors = vec.asarray(copy=True)
     finally:
         vec.set_val(saved)
@@ -114,30 +110,31 @@ class ReverseSweep:
         comps = _components_in_order(system)
         if comps is None or any(c.matrix_free for c in comps):
             return None
-        model = system._problem_meta["model_ref"]()
-        sources = model._conn_global_abs_in2out
+        sources = oma.connection_sources(system)
+        in_meta, out_meta = oma.variable_metadata(system, "input"), oma.variable_metadata(system, "output")
         internal = fed_by(system)
-        out_range = {name: (a, b) for name, a, b in system._doutputs.ranges()}
-        in_range = {name: (a, b) for name, a, b in system._dinputs.ranges()}
+        d_outputs, _, d_inputs = oma.linear_vectors(system)
+        out_range = {name: (a, b) for name, a, b in d_outputs.ranges()}
+        in_range = {name: (a, b) for name, a, b in d_inputs.ranges()}
         consumers = {}                         # output -> the loop's inputs it feeds (d_inputs ranges)
         for name, (a, b) in in_range.items():
             if not internal(name):
                 continue
             src = sources[name]
-            meta = model._var_allprocs_abs2meta["input"][name]
-            src_meta = model._var_allprocs_abs2meta["output"][src]
+            meta = in_meta[name]
+            src_meta = out_meta[src]
             if meta.get("src_indices") is not None or meta.get("units") != src_meta.get("units") \
                     or (b - a) != out_range[src][1] - out_range[src][0]:
                 return None
             consumers.setdefault(src, []).append(slice(a, b))
-        if any(c._has_input_scaling for c in comps):
+        if any(oma.has_input_scaling(c) for c in comps):
             return None
         steps = []
         for comp in reversed(comps):
             to_phys = _residual_to_physical(comp)
-            gather = [(slice(*out_range[o]), consumers.get(o, [])) for o in comp._var_abs2meta["output"]]
+            gather = [(slice(*out_range[o]), consumers.get(o, [])) for o in oma.own_variables(comp, "output")]
             products = []
-            for (of, wrt), subjac in comp._get_jacobian()._subjacs.items():
+            for (of, wrt), subjac in oma.subjacobians(comp).items():
                 if wrt not in in_range:
                     continue                   # partials w.r.t. outputs: dead in the sweep
                 rows, cols = out_range[of], in_range[wrt]
@@ -152,13 +149,14 @@ class ReverseSweep:
                     mat_t = _without_zeros(mat_t)
                 products.append((slice(*cols), slice(*rows), mat_t, external))
             steps.append((comp, gather, products))
-        return cls(system, steps, carried, len(system._dinputs))
+        return cls(system, steps, carried, len(d_inputs))
 
-    def _run(self, z, rhs, scope_in):
+    def _sweep_arrays(self, z, rhs, scope_in):
         """The sweep; returns its d_inputs (the external ones: the products in scope_in, a set of
         absolute names or None for all; () for none)."""
-        d_out = self.system._doutputs.asarray()
-        d_res = self.system._dresiduals.asarray()
+        d_outputs, d_residuals, _ = oma.linear_vectors(self.system)
+        d_out = d_outputs.asarray()
+        d_res = d_residuals.asarray()
         d_in = np.zeros(self.n_inputs)
         d_in[self.carried] = z
         for comp, gather, products in self.steps:
@@ -166,7 +164,7 @@ class ReverseSweep:
                 d_out[out] = rhs[out]
                 for s in fed:
                     d_out[out] -= d_in[s]
-            comp._solve_linear("rev")
+            oma.solve_linear(comp, "rev")
             for cols, _, _, external in products:
                 if external is None:
                     d_in[cols] = 0.0
@@ -178,7 +176,7 @@ class ReverseSweep:
     def __call__(self, z, rhs):
         """The carried d_inputs after a sweep from z with the right-hand side rhs (the loop's
         d_outputs layout; zero in the Krylov sweeps), the loop's own inputs in scope."""
-        return self._run(z, rhs, ())[self.carried]
+        return self._sweep_arrays(z, rhs, ())[self.carried]
 
     def last(self, z, rhs, scope_in):
         """The last sweep of a solve, from the converged z: as __call__, and the loop's d_inputs
@@ -187,5 +185,5 @@ class ReverseSweep:
         for none)."""
         if scope_in is not None and not isinstance(scope_in, (set, frozenset)):
             scope_in = ()
-        self.system._dinputs.set_val(self._run(z, rhs, scope_in))
+        oma.linear_vectors(self.system)[2].set_val(self._sweep_arrays(z, rhs, scope_in))
 

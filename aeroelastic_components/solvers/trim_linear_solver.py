@@ -2,8 +2,10 @@
 import numpy as np
 import openmdao.api as om
 
+from aeroelastic_components.solvers import openmdao_adapter as oma
 
-class TrimBorderedSolver(om.LinearBlockGS):
+
+class TrimBorderedSolver(oma.BlockGSHooks):
     """Exact linear solve of a group whose balance (``state_system``, one scalar state alpha) is
     followed by a feed-forward chain that it reads: the trim group of a lift-trimmed point, the
     coupled loop and the lift (StaticAeroelasticPoint with trim=True).
@@ -14,7 +16,7 @@ class TrimBorderedSolver(om.LinearBlockGS):
     LoopBlockGS, the explicit functionals). The balance's own diagonal j_aa is zero (BalanceComp:
     the residual is the relative lift error), so a sweep over the whole point cannot solve for
     alpha; OpenMDAO's DirectSolver of the assembled point Jacobian can, but factorises the dense
-    AIC inside it (4 x 3 s per trimmed analysis on 602 elements / 1800 boxes).
+    AIC inside it, which the loop's own solver avoids.
 
     Here alpha is eliminated (Schur complement of J_yy, a scalar; Golub & Van Loan 2013, sec. 3.2.11):
     * fwd, J d = r: d = d0 + da d1 with d0 = sweep(r, da = 0), d1 = sweep(0, da = 1) and
@@ -25,129 +27,126 @@ class TrimBorderedSolver(om.LinearBlockGS):
     scope (kept for further right-hand sides: total derivatives). The unit sweeps run with the
     point's own inputs in fwd (external inputs drive only d0) and with the parent's scope in rev
     (their products with the external inputs are combined with x0's as x is).
+
+    Each sweep is LinearBlockGS's own (``gs_sweep``) over the whole point, the balance included;
+    the balance's step is made harmless around it (see ``_sweep_fwd`` / ``_sweep_rev``).
     """
 
-    def _declare_options(self):
-        super()._declare_options()
-        self.options.declare("state_system", default="balance", types=str,
-                             desc="name of the balance subsystem whose single output is eliminated")
-        self.options.undeclare("use_aitken")
-        self.options.undeclare("maxiter")
+    def add_options(self, options):
+        options.declare("state_system", default="balance", types=str,
+                        desc="name of the balance subsystem whose single output is eliminated")
+        # the sweeps are exact: no iterations, and no Aitken relaxation in LinearBlockGS's sweep
+        options.undeclare("use_aitken")
+        options.declare("use_aitken", default=False, values=[False], desc="(not used: each sweep is exact)")
+        options.undeclare("maxiter")
 
-    def _setup_solvers(self, system, depth):
-        super()._setup_solvers(system, depth)
+    def on_setup(self, system):
         self._unit = {}
-        balance = system._get_subsystem(self.options["state_system"])
-        if balance is None or len(balance._doutputs) != 1:
+        balance = oma.subsystem(system, self.options["state_system"])
+        if balance is None or len(oma.linear_vectors(balance)[0]) != 1:
             raise ValueError(f"TrimBorderedSolver on '{system.pathname}': state_system "
                              f"'{self.options['state_system']}' must be a subsystem with one scalar output")
         self._balance = balance
-        self._chain = [s for s in system._subsystems_myproc if s is not balance]
 
-    def _linearize(self):
-        super()._linearize()
+    def on_linearize(self):
         self._unit = {}
 
-    def _set_complex_step_mode(self, active):
-        super()._set_complex_step_mode(active)
+    def on_complex_step(self, active):
         self._unit = {}
 
-    def _solve(self):
+    def solve_block(self):
         """(BlockLinearSolver.solve sets the mode, calls this and resets the matvec scope after it.)"""
-        mode = self._mode
-        system = self._system()
+        system = self.group
         if system.comm.size > 1:
             raise NotImplementedError("TrimBorderedSolver runs serially (one point per process)")
-        self._update_rhs_vec()
-        rhs = self._rhs_vec.copy()
-        a = self._balance._doutputs._parent_slice
-        if mode == "fwd":
+        rhs = self.rhs.copy()
+        a = oma.vector_slice(oma.linear_vectors(self._balance)[0])
+        if self.sweep_mode == "fwd":
             self._solve_fwd(system, rhs, a)
         else:
             self._solve_rev(system, rhs, a)
-        self._rhs_vec[:] = rhs
+        self.rhs[:] = rhs
 
     # ---- forward: J d = r ----
-    def _sweep_fwd(self, system, rhs, alpha):
-        """d_outputs of the chain for d_alpha = alpha and right-hand side rhs; returns them and the
-        balance's linear residual j_a.d. (The sweep is LinearBlockGS's without the balance: the
-        balance's default solve_linear, the identity, would overwrite the eliminated state.)"""
-        self._rhs_vec[:] = rhs
-        self._balance._doutputs.set_val(alpha)
-        for sub in self._chain:
-            system._transfer("linear", "fwd", sub.name)
-            b_vec = sub._dresiduals
-            scope_out, scope_in = self._sub_scope(system, sub)
-            if sub._iter_call_apply_linear():
-                sub._apply_linear("fwd", scope_out, scope_in)
-                b_vec *= -1.0
-                b_vec += rhs[b_vec._parent_slice]
-            else:
-                b_vec.set_val(rhs[b_vec._parent_slice])
-            sub._solve_linear("fwd", scope_out, scope_in)
-        system._transfer("linear", "fwd", self._balance.name)
-        self._balance._apply_linear("fwd", *self._sub_scope(system, self._balance))
-        return system._doutputs.asarray(copy=True), self._balance._dresiduals.asarray(copy=True)
+    def _sweep_fwd(self, system, rhs, a, alpha):
+        """d_outputs of the point for d_alpha = alpha and right-hand side rhs; returns them and the
+        balance's linear residual j_a.d.
+
+        LinearBlockGS's sweep from d_outputs = 0, the balance first: its step sets d_alpha to its
+        right-hand side minus its product with the state (zero) and with the external inputs in
+        scope (e, formed here beforehand), its solve_linear being the identity (an ImplicitComponent's
+        default). So the balance's right-hand side is set to alpha + e for the sweep, and the chain
+        reads d_alpha = alpha. The balance's residual of the swept state is formed after the sweep."""
+        d_outputs, _, _ = oma.linear_vectors(system)
+        balance = self._balance
+        b_residuals = oma.linear_vectors(balance)[1]
+        d_outputs.set_val(0.0)
+        oma.transfer_into(system, balance, "fwd")
+        oma.apply_linear(balance, "fwd", *self.subsystem_scope(balance))      # e (the state is zero)
+        self.rhs[:] = rhs
+        self.rhs[a] = alpha + b_residuals.asarray()
+        self.gs_sweep()
+        if d_outputs.asarray()[a][0] != alpha:
+            raise ValueError(f"TrimBorderedSolver on '{system.pathname}': state_system '{balance.name}' must "
+                             f"have the identity as its linear solve (an ImplicitComponent's default)")
+        oma.transfer_into(system, balance, "fwd")
+        oma.apply_linear(balance, "fwd", *self.subsystem_scope(balance))      # j_a.d
+        return d_outputs.asarray(copy=True), b_residuals.asarray(copy=True)
 
     def _unit_sweep(self, sweep, rhs):
         """The unit sweep (zero right-hand side, unit trim state) of this linearisation, computed once
         per matvec scope (OpenMDAO hands each solve new but equal scope sets)."""
-        key = (self._mode, self._scope_out, self._scope_in)
+        key = (self.sweep_mode, self.output_scope, self.input_scope)
         if self._unit.get("key") != key:
             self._unit = {"key": key, "value": sweep(np.zeros_like(rhs))}
         return self._unit["value"]
 
     def _solve_fwd(self, system, rhs, a):
-        d0, r0 = self._sweep_fwd(system, rhs, 0.0)
+        d0, r0 = self._sweep_fwd(system, rhs, a, 0.0)
 
         def unit(zero):
-            outer_scope_in = self._scope_in
-            self._scope_in = frozenset()           # the point's own inputs: external ones drive d0 only
+            outer_scope_in = self.input_scope
+            self.input_scope = frozenset()        # the point's own inputs: external ones drive d0 only
             try:
-                return self._sweep_fwd(system, zero, 1.0)
+                return self._sweep_fwd(system, zero, a, 1.0)
             finally:
-                self._scope_in = outer_scope_in
+                self.input_scope = outer_scope_in
         d1, r1 = self._unit_sweep(unit, rhs)
         da = self._alpha_step(rhs[a] - r0, r1, system)
-        system._doutputs.set_val(d0 + da * d1)
+        oma.linear_vectors(system)[0].set_val(d0 + da * d1)
 
     # ---- reverse: J^T x = b ----
-    def _sweep_rev(self, system, rhs, alpha):
+    def _sweep_rev(self, system, rhs, a, alpha):
         """d_residuals and d_inputs of the point for x_alpha = alpha and right-hand side rhs; returns
-        them and the alpha row of J^T x."""
-        self._rhs_vec[:] = rhs
+        them and the alpha row of J^T x.
+
+        The balance's product with x_alpha (j_ay^T x_a into its d_inputs, j_aa x_a into its d_outputs)
+        is formed first; LinearBlockGS's reverse sweep then runs the chain (which reads those d_inputs
+        through the transfers) and last the balance, whose own step would overwrite x_alpha and its
+        d_inputs: both are set back after it, and the transposed transfer j_ya^T x_y is formed again."""
+        _, d_residuals, d_inputs = oma.linear_vectors(system)
         balance = self._balance
-        balance._dresiduals.set_val(alpha)
-        balance._apply_linear("rev", *self._sub_scope(system, balance))     # j_ay^T x_a into its d_inputs
-        g = balance._doutputs.asarray(copy=True)                             # j_aa x_a
-        for sub in reversed(self._chain):
-            b_vec = sub._doutputs
-            b_vec.set_val(0.0)
-            system._transfer("linear", "rev", sub.name)
-            b_vec *= -1.0
-            b_vec += rhs[b_vec._parent_slice]
-            scope_out, scope_in = self._sub_scope(system, sub)
-            sub._solve_linear("rev", scope_out, scope_in)
-            if sub._iter_call_apply_linear():
-                sub._apply_linear("rev", scope_out, scope_in)
-            else:
-                b_vec.set_val(0.0)
-        balance._doutputs.set_val(0.0)
-        system._transfer("linear", "rev", balance.name)                     # j_ya^T x_y
-        g += balance._doutputs.asarray()
-        return system._dresiduals.asarray(copy=True), system._dinputs.asarray(copy=True), g
+        b_outputs, b_residuals, b_inputs = oma.linear_vectors(balance)
+        self.rhs[:] = rhs
+        b_residuals.set_val(alpha)
+        oma.apply_linear(balance, "rev", *self.subsystem_scope(balance))     # j_ay^T x_a into its d_inputs
+        g = b_outputs.asarray(copy=True)                                     # j_aa x_a
+        balance_inputs = b_inputs.asarray(copy=True)
+        self.gs_sweep()
+        b_residuals.set_val(alpha)
+        b_inputs.set_val(balance_inputs)
+        b_outputs.set_val(0.0)
+        oma.transfer_into(system, balance, "rev")                           # j_ya^T x_y
+        g += b_outputs.asarray()
+        return d_residuals.asarray(copy=True), d_inputs.asarray(copy=True), g
 
     def _solve_rev(self, system, rhs, a):
-        x0, in0, g0 = self._sweep_rev(system, rhs, 0.0)
-        x1, in1, g1 = self._unit_sweep(lambda zero: self._sweep_rev(system, zero, 1.0), rhs)
+        x0, in0, g0 = self._sweep_rev(system, rhs, a, 0.0)
+        x1, in1, g1 = self._unit_sweep(lambda zero: self._sweep_rev(system, zero, a, 1.0), rhs)
         xa = self._alpha_step(rhs[a] - g0, g1, system)
-        system._dresiduals.set_val(x0 + xa * x1)
-        system._dinputs.set_val(in0 + xa * in1)
-
-    def _sub_scope(self, system, sub):
-        scope_out, scope_in = system._get_matvec_scope(sub)
-        return (self._union_matvec_scope(self._scope_out, scope_out),
-                self._union_matvec_scope(self._scope_in, scope_in))
+        _, d_residuals, d_inputs = oma.linear_vectors(system)
+        d_residuals.set_val(x0 + xa * x1)
+        d_inputs.set_val(in0 + xa * in1)
 
     def _alpha_step(self, numerator, pivot, system):
         """The eliminated state's value numerator / pivot; a zero pivot (lift independent of alpha:

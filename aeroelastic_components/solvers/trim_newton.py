@@ -3,6 +3,7 @@ import numpy as np
 import openmdao.api as om
 
 from aeroelastic_components.common.flight_conditions import ALPHA_RANGE_DEG
+from aeroelastic_components.solvers import openmdao_adapter as oma
 from aeroelastic_components.solvers.loop_newton import LoopNewton
 
 
@@ -27,16 +28,17 @@ class TrimNewton(LoopNewton):
         super().__init__(**{**defaults, **kwargs})
         self.linesearch = om.BoundsEnforceLS(bound_enforcement="scalar", print_bound_enforce=False)
 
-    def _iter_get_norm(self):
-        norm = super()._iter_get_norm()
-        if not self._system().under_complex_step:
+    def convergence_norm(self, norm):
+        norm = super().convergence_norm(norm)
+        if not self.group.under_complex_step:
             self._check_reach()
         return norm
 
     def _check_reach(self):
-        system = self._system()
-        alpha = float(np.real(system._outputs["alpha"][0]))
-        residual = float(np.real(system._residuals["alpha"][0]))   # (lift - target) / |target|
+        system = self.group
+        outputs, residuals = oma.nonlinear_vectors(system)
+        alpha = float(np.real(outputs["alpha"][0]))
+        residual = float(np.real(residuals["alpha"][0]))   # (lift - target) / |target|
         lo, hi = ALPHA_RANGE_DEG
         short = (alpha >= hi and residual < -self.options["atol"]) or (alpha <= lo and residual > self.options["atol"])
         if short:
