@@ -40,6 +40,7 @@ import time
 import numpy as np
 import openmdao.api as om
 
+from aeroelastic_components.solvers.openmdao_adapter import derivative_mode, iteration_count, subsystem, wrap_linearize
 from aeroelastic_components.coupling.coupled import CouplingOptions
 from aeroelastic_components.geometry.planform import BeamMesh
 from aeroelastic_components.presets.atr72 import ELEMENT_SIZES_M, atr72_wing, atr72_winglet
@@ -162,7 +163,7 @@ def bench(element_size, boxes, linear_solver, modes=("fwd", "rev", "auto")):
         prob.run_model()                                   # warm-up (compiles, builds patterns)
         prob.compute_totals()
         if mode == "auto":
-            row["auto"] = prob._mode
+            row["auto"] = derivative_mode(prob)
             continue
         base = sizing_base(prob)
         t_an, row[mode] = time_iterations(prob, lambda k: set_design_alpha(prob, k, base))
@@ -273,7 +274,7 @@ def _oas_rectangular(nx, ny):
     for r_ in (f"{pt}.CL", f"{perf}.failure", "wing.structural_mass"):
         prob.model.add_constraint(r_, upper=1e30)
     prob.setup(mode="rev")
-    prob.model._get_subsystem(f"{pt}.coupled").nonlinear_solver.options["iprint"] = -1
+    subsystem(prob.model, f"{pt}.coupled").nonlinear_solver.options["iprint"] = -1
     return prob, "alpha", f"{pt}.CL", "wing.twist_cp"
 
 
@@ -307,9 +308,8 @@ def breakdown(element_size=ELEMENT_SIZES_M[-1], boxes="fine"):
     """The reverse totals of the finest model split by where the time goes: each component type's
     linearisation, the coupled loop's adjoint solves (how many, how many sweeps) and the rest
     (OpenMDAO's bookkeeping, the feed-forward products outside the loop). Medians over N_RUNS
-    optimiser iterations (as ``bench``), timed by wrapping the instances' _linearize and the loop
+    optimiser iterations (as ``bench``), timed by wrapping the instances' linearisations and the loop
     solver's solve."""
-    from openmdao.core.component import Component
     prob, d = build(element_size, boxes, "rev", "lbgs")
     prob.run_model()
     prob.compute_totals()
@@ -324,10 +324,11 @@ def breakdown(element_size=ELEMENT_SIZES_M[-1], boxes="fine"):
                 after()
             return out
         return call
-    for comp in prob.model.system_iter(recurse=True, typ=Component):
-        comp._linearize = timed(f"linearise {type(comp).__name__}", comp._linearize)
-    loop = prob.model._get_subsystem(f"model.{CASE3.name}.coupled").linear_solver
-    loop.solve = timed("adjoint solves of the loop", loop.solve, after=lambda: solves.append(loop._iter_count))
+    for comp in prob.model.system_iter(recurse=True):
+        if isinstance(comp, (om.ExplicitComponent, om.ImplicitComponent)):
+            wrap_linearize(comp, lambda original, comp=comp: timed(f"linearise {type(comp).__name__}", original))
+    loop = subsystem(prob.model, f"model.{CASE3.name}.coupled").linear_solver
+    loop.solve = timed("adjoint solves of the loop", loop.solve, after=lambda: solves.append(iteration_count(loop)))
     base = sizing_base(prob)
     rows, n_solves, n_sweeps = [], [], []
 

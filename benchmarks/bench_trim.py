@@ -20,6 +20,7 @@ import sys
 import numpy as np
 
 import bench_totals
+from aeroelastic_components.solvers.openmdao_adapter import iteration_count
 from aeroelastic_components.solvers.coupled_linear_solvers import RefinedDirectSolver
 from aeroelastic_components.coupling.static_model import FlightPoint
 from bench_totals import N_RUNS
@@ -33,7 +34,7 @@ def build(element_size, boxes, baseline):
     prob, d = bench_totals.build(element_size, boxes, "rev", "lbgs", point=POINT,
                                  flight_input=("case3.lift_target", None))
     if baseline:
-        prob.model._get_subsystem("model.case3.trim").linear_solver = RefinedDirectSolver(assemble_jac=True)
+        prob.model.model.case3.trim.linear_solver = RefinedDirectSolver(assemble_jac=True)
     return prob, d
 
 
@@ -47,11 +48,11 @@ def bench(element_size, boxes, baseline):
     prob.run_model()                                            # warm-up (compiles, builds patterns)
     prob.compute_totals()
     base = bench_totals.sizing_base(prob)
-    newton = prob.model._get_subsystem("model.case3.trim").nonlinear_solver
+    newton = prob.model.model.case3.trim.nonlinear_solver
     iters, last = [], {}
 
     def record(k, totals):
-        iters.append(newton._iter_count)                         # (compute_totals runs no Newton)
+        iters.append(iteration_count(newton))                         # (compute_totals runs no Newton)
         last["J"] = totals
     t_an, t_rev = bench_totals.time_iterations(prob, lambda k: move(prob, k, base), record)
     lift = prob.get_val("case3.lift", units="N")[0]

@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
+from aeroelastic_components.solvers.openmdao_adapter import derivative_mode
 from aeroelastic_components.coupling.coupled import CouplingOptions
 from aeroelastic_components.geometry.planform import BeamMesh
 from aeroelastic_components.presets.atr72 import atr72_wing, atr72_winglet
@@ -167,7 +168,7 @@ def main(wing_boxes=(4, 20), winglet_boxes=(4, 6), element_size=0.1, maxiter=60,
     prob.run_model()
     H0 = print_table(prob, "start (no twist)", cants, cases)
     J0 = prob.get_val("objective.objective")[0]
-    print(f"derivative mode picked by setup(mode='auto'): {prob._mode}")
+    print(f"derivative mode picked by setup(mode='auto'): {derivative_mode(prob)}")
     result = prob.run_driver()
     print(f"\nSLSQP success = {result.success}, iterations {result.iter_count}, {result.model_evals} analyses, "
           f"{result.deriv_evals} gradients, {result.runtime:.1f} s")

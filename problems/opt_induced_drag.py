@@ -25,6 +25,7 @@ from dataclasses import replace
 import numpy as np
 import openmdao.api as om
 
+from aeroelastic_components.solvers.openmdao_adapter import derivative_mode
 from aeroelastic_components.coupling.coupled import CouplingOptions
 from aeroelastic_components.geometry.planform import BeamMesh
 from aeroelastic_components.presets.atr72 import atr72_wing, atr72_winglet
@@ -120,7 +121,7 @@ def main(wing_boxes=(6, 30), winglet_boxes=(6, 10), element_size=0.05, maxiter=1
     prob.run_model()
     cdi0 = prob.get_val("cruise.CDi")[0]
     report(prob, "start")
-    print(f"derivative mode picked by setup(mode='auto'): {prob._mode}")
+    print(f"derivative mode picked by setup(mode='auto'): {derivative_mode(prob)}")
     result = prob.run_driver()
     print(f"\nSLSQP success = {result.success}, iterations {result.iter_count}, {result.model_evals} analyses, "
           f"{result.deriv_evals} gradients, {result.runtime:.1f} s")

@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
+from aeroelastic_components.solvers.openmdao_adapter import iteration_count, scaled_residuals, subsystem, watch_norms
 from aeroelastic_components.coupling.coupled import CouplingOptions
 from aeroelastic_components.app.model_file import load_model
 from aeroelastic_components.app.paper_cases import model_definition
@@ -84,14 +85,7 @@ def study_cases(q_div):
 def _hook_norms(solver):
     """Record every residual norm the solver computes (its convergence measure), iteration 0 first."""
     norms = []
-    original = solver._iter_get_norm
-
-    def get_norm():
-        norm = original()
-        norms.append(float(norm))
-        return norm
-
-    solver._iter_get_norm = get_norm
+    watch_norms(solver, lambda norm: norms.append(float(norm)))
     return norms
 
 
@@ -102,7 +96,7 @@ def _hook_linear_iterations(solver):
 
     def solve(mode, rel_systems=None):
         out = original(mode, rel_systems)
-        counts.append(int(getattr(solver, "_iter_count", 0) or 0))
+        counts.append(int(iteration_count(solver)))
         return out
 
     solver.solve = solve
@@ -115,7 +109,7 @@ def run_one(definition, point, coupling, nonlinear_solver, linear_solver):
                                                    linear_solver=linear_solver))
     prob = build_problem(d, [point], geometry_partials=False)
     prob.final_setup()
-    coupled = prob.model._get_subsystem(f"model.{point.name}.coupled")
+    coupled = subsystem(prob.model, f"model.{point.name}.coupled")
     norms = _hook_norms(coupled.nonlinear_solver)
     lin = _hook_linear_iterations(coupled.linear_solver)
     row = dict(case=point.name, q=point.q, alpha=point.alpha_deg, coupling=coupling,
@@ -132,16 +126,15 @@ def run_one(definition, point, coupling, nonlinear_solver, linear_solver):
     # the same measure for every solver: the coupled group's residual norm at the final state
     # (NLBGS stops on the change of its outputs, Newton on this residual)
     try:
-        with coupled._scaled_context_all():     # Newton's measure: scaled residuals (res_ref)
-            coupled._apply_nonlinear()
-            final_residual = float(coupled._residuals.get_norm())
+        # Newton's measure: scaled residuals (res_ref)
+        final_residual = float(np.linalg.norm(scaled_residuals(coupled)))
     except ValueError:          # the failed state is not even evaluable (folded lattice)
         final_residual = float("nan")
     u = prob.get_val(f"{point.name}.u_struct").copy()
     cl = float(prob.get_val(f"{point.name}.CL")[0])
     finite = bool(np.all(np.isfinite(u)) and np.isfinite(cl))
     row.update(converged=converged and finite, reason=reason if finite else (reason or "non-finite answer"),
-               iterations=coupled.nonlinear_solver._iter_count, linear_iterations=int(sum(lin)),
+               iterations=iteration_count(coupled.nonlinear_solver), linear_iterations=int(sum(lin)),
                residuals=list(norms), final_residual=final_residual, wall=wall, u_struct=u, CL=cl,
                max_translation=float(prob.get_val(f"{point.name}.max_translation")[0]))
     return row

@@ -78,7 +78,7 @@ class VortexLatticeSolver(om.ImplicitComponent):
                                                 check_crossing=self.options["check_crossing"])
                 self._geom_key = x.real.tobytes()
             self._A = influence_matrix(self._geom, mach, self.options["symmetric"])
-            self._lu = factorize_aic(self._A)
+            self._aic_lu = factorize_aic(self._A)
             self._key = key
             self.n_factorizations += 1
         return self._A
@@ -96,7 +96,7 @@ class VortexLatticeSolver(om.ImplicitComponent):
     def solve_nonlinear(self, inputs, outputs):
         self._aic(inputs)
         check_finite("w", inputs["w"])
-        outputs["circulation"] = scipy.linalg.lu_solve(self._lu, inputs["w"], check_finite=False)
+        outputs["circulation"] = scipy.linalg.lu_solve(self._aic_lu, inputs["w"], check_finite=False)
 
     def linearize(self, inputs, outputs, partials):
         A = self._aic(inputs)
@@ -137,8 +137,8 @@ class VortexLatticeSolver(om.ImplicitComponent):
 
     def solve_linear(self, d_outputs, d_residuals, mode):
         if mode == "fwd":
-            d_outputs["circulation"] = scipy.linalg.lu_solve(self._lu, d_residuals["circulation"], trans=0,
+            d_outputs["circulation"] = scipy.linalg.lu_solve(self._aic_lu, d_residuals["circulation"], trans=0,
                                                              check_finite=False)
         else:
-            d_residuals["circulation"] = scipy.linalg.lu_solve(self._lu, d_outputs["circulation"], trans=1,
+            d_residuals["circulation"] = scipy.linalg.lu_solve(self._aic_lu, d_outputs["circulation"], trans=1,
                                                                check_finite=False)

@@ -20,7 +20,7 @@ class LoopNewton(oma.NewtonHooks):
     total derivatives read them, and compute_totals and check_partials linearise outside this solve
     with them. Components that can skip them expose ``frozen_inputs`` (a frozenset of input names
     whose partials keep their last values); during ``solve`` each gets the names of its inputs fed
-    from outside the loop. On the seed's finest model that is the O(n^2) AIC-derivative kernel
+    from outside the loop. Skipped are the O(n^2) AIC-derivative kernel
     (the jig is external in the linear formulation) and the coordinate partials of the transfers
     and the beam, the dominant costs of a re-solve (new alpha) of a model built for shape derivatives.
 

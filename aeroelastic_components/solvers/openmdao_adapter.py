@@ -24,7 +24,7 @@ from openmdao.core.component import Component
 from openmdao.core.driver import Driver
 from openmdao.core.system import System
 from openmdao.jacobians.jacobian import Jacobian
-from openmdao.jacobians.subjac import DenseSubjac, Subjac
+from openmdao.jacobians.subjac import DenseSubjac, DiagonalSubjac, SparseSubjac, Subjac
 from openmdao.solvers.solver import BlockLinearSolver, LinearSolver, NonlinearSolver, Solver
 from openmdao.vectors.vector import Vector
 
@@ -63,15 +63,21 @@ INTERNALS = (
     Internal(System, "_unscaled_context", "method", "unscaled", ("outputs", "residuals")),
     Internal(System, "_scaled_context_all", "method", "scaled_residuals", ()),
     Internal(System, "_apply_nonlinear", "method", "scaled_residuals", ()),
-    Internal(System, "_get_jacobian", "method", "subjacobians", ()),
+    Internal(om.ExplicitComponent, "_get_jacobian", "method", "subjacobians", ()),
+    Internal(om.ImplicitComponent, "_get_jacobian", "method", "subjacobians", ()),
     Internal(Jacobian, "_subjacs", "attribute", "subjacobians"),
     Internal("openmdao.jacobians.subjac", "DenseSubjac", "class", "subjac_parts"),
-    Internal("openmdao.jacobians.subjac", "Subjac", "class", "subjac_parts"),
-    Internal(Subjac, "as_coo_info", "method", "subjac_parts", ()),
+    Internal("openmdao.jacobians.subjac", "SparseSubjac", "class", "subjac_parts"),
+    Internal(SparseSubjac, "as_coo_info", "method", "subjac_parts", ()),
+    Internal(DiagonalSubjac, "as_coo_info", "method", "subjac_parts", ()),
     Internal(Subjac, "info", "attribute", "subjac_parts"),
     Internal(System, "_solve_linear", "method", "solve_linear", ("mode", "scope_out", "scope_in")),
-    Internal(System, "_apply_linear", "method", "apply_linear", ("mode", "scope_out", "scope_in")),
-    Internal(System, "_transfer", "method", "transfer_into", ("vec_name", "mode", "sub")),
+    # (System._apply_linear names them (mode, scope_in, scope_out); Group and the components, which
+    # implement it, (mode, scope_out, scope_in): the adapter passes them by keyword)
+    Internal(om.Group, "_apply_linear", "method", "apply_linear", ("mode", "scope_out", "scope_in")),
+    Internal(om.ImplicitComponent, "_apply_linear", "method", "apply_linear", ("mode", "scope_out", "scope_in")),
+    Internal(om.ExplicitComponent, "_apply_linear", "method", "apply_linear", ("mode", "scope_out", "scope_in")),
+    Internal(om.Group, "_transfer", "method", "transfer_into", ("vec_name", "mode", "sub")),
     Internal(om.Group, "_get_matvec_scope", "method", "BlockGSHooks.subsystem_scope", ("excl_sub",)),
     Internal(System, "_get_assembled_jac", "method", "assembled_jacobian", ()),
     Internal(System, "_linearize", "method", "wrap_linearize", ()),
@@ -89,7 +95,7 @@ INTERNALS = (
     Internal(Solver, "_setup_solvers", "method", "SolverHooks (on_setup)", ("system", "depth")),
     Internal(Solver, "_linearize", "method", "SolverHooks (on_linearize)", ()),
     Internal(Solver, "_set_complex_step_mode", "method", "SolverHooks (on_complex_step)", ("active",)),
-    Internal(Solver, "_iter_get_norm", "method", "residual_norm, NewtonHooks (convergence_norm)", ()),
+    Internal(NonlinearSolver, "_iter_get_norm", "method", "residual_norm, watch_norms, NewtonHooks", ()),
     Internal(LinearSolver, "_scope_in", "attribute", "BlockGSHooks.input_scope"),
     Internal(LinearSolver, "_scope_out", "attribute", "BlockGSHooks.output_scope"),
     Internal(BlockLinearSolver, "_rhs_vec", "attribute", "BlockGSHooks.rhs"),
@@ -102,7 +108,7 @@ INTERNALS = (
     Internal(om.ScipyKrylov, "_mat_vec", "method", "KrylovHooks.mat_vec", ("in_arr",)),
     Internal(om.ScipyKrylov, "_apply_precon", "method", "KrylovHooks.apply_precon", ("in_vec",)),
     Internal(om.ScipyKrylov, "_monitor", "method", "KrylovHooks.monitor", ("res",)),
-    Internal(LinearSolver, "_lin_rhs_checker", "attribute", "KrylovHooks.checks_rhs"),
+    Internal(om.ScipyKrylov, "_lin_rhs_checker", "attribute", "KrylovHooks.checks_rhs"),
     Internal(om.DirectSolver, "_lu", "attribute", "direct_factorisation"),
     # --- drivers and recorders
     Internal(Driver, "_declare_options", "method", "DOEDriverHooks (add_options)", ()),
@@ -175,12 +181,14 @@ def unscaled(system, outputs=(), residuals=()):
     return system._unscaled_context(outputs=list(outputs), residuals=list(residuals))
 
 
-def scaled_residuals(system):
+def scaled_residuals(system, solver=None):
     """The residuals (array copy) of ``system`` evaluated at its current outputs, in the scaled
-    units Newton measures (res_ref)."""
+    units Newton measures (res_ref); with a ``solver`` of the system also its convergence norm of
+    them: (residuals, norm)."""
     with system._scaled_context_all():
         system._apply_nonlinear()
-        return system._residuals.asarray(copy=True)
+        residuals = system._residuals.asarray(copy=True)
+        return residuals if solver is None else (residuals, solver._iter_get_norm())
 
 
 def subjacobians(comp):
@@ -209,7 +217,7 @@ def solve_linear(system, mode, *scopes):
 
 def apply_linear(system, mode, scope_out=None, scope_in=None):
     """``system``'s Jacobian product in mode 'fwd' / 'rev' within the scopes."""
-    system._apply_linear(mode, scope_out, scope_in)
+    system._apply_linear(mode, scope_out=scope_out, scope_in=scope_in)
 
 
 def transfer_into(group, sub, mode):
@@ -251,6 +259,18 @@ def iteration_count(solver):
 def residual_norm(solver):
     """The solver's convergence norm at the current state of its system (its own measure)."""
     return solver._iter_get_norm()
+
+
+def watch_norms(solver, callback):
+    """Call ``callback(norm)`` with every convergence norm the solver computes from now on (its own
+    measure, iteration 0 first), on this instance."""
+    original = solver._iter_get_norm
+
+    def norm():
+        value = original()
+        callback(value)
+        return value
+    solver._iter_get_norm = norm
 
 
 def direct_factorisation(solver):

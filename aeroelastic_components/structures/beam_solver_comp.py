@@ -68,7 +68,7 @@ class BeamSolver(om.ImplicitComponent):
         # section and coordinate partials once per adjoint solve
         self._csr_f = CsrPartial(pp.rows, pp.cols, (nd, nd))
         self.declare_partials("u_struct", "f_struct", val=self._csr_f.matrix())
-        self._lu = None
+        self._beam_lu = None
         self._lu_version = None
         self._structure_inputs = ["x_struct0", *PROP_ORDER] + (["hinge_axis"] if m.hinge is not None else [])
         self._structure_key = None
@@ -119,9 +119,9 @@ class BeamSolver(om.ImplicitComponent):
         """splu of K_sys, one per structure (the structure cache's version): new loads (a new flight
         case) reuse it."""
         K = self._structure(inputs)[3]
-        if self._lu is None or self._lu_version != self._structure_version:
-            self._lu, self._lu_version = self.model.factorize(K), self._structure_version
-        return self._lu
+        if self._beam_lu is None or self._lu_version != self._structure_version:
+            self._beam_lu, self._lu_version = self.model.factorize(K), self._structure_version
+        return self._beam_lu
 
     def solve_nonlinear(self, inputs, outputs):
         P = self._structure(inputs)[4]
@@ -153,9 +153,9 @@ class BeamSolver(om.ImplicitComponent):
             partials["u_struct", "hinge_axis"] = m.residual_dh(u, inputs["f_struct"], es, h_in).ravel()
 
     def solve_linear(self, d_outputs, d_residuals, mode):
-        if self._lu is None:
+        if self._beam_lu is None:
             raise RuntimeError(f"{self.msginfo}: solve_linear called before linearize")
         if mode == "fwd":
-            d_outputs["u_struct"] = self._lu.solve(d_residuals["u_struct"])
+            d_outputs["u_struct"] = self._beam_lu.solve(d_residuals["u_struct"])
         else:
-            d_residuals["u_struct"] = self._lu.solve(d_outputs["u_struct"], trans="T")
+            d_residuals["u_struct"] = self._beam_lu.solve(d_outputs["u_struct"], trans="T")

@@ -52,18 +52,18 @@ class BeamStress(om.ExplicitComponent):
         for key in REC_KEYS:
             self.declare_partials("von_mises", key, val=self._csr_rec.matrix())
 
-    def _eval(self, inputs):
+    def _stresses(self, inputs):
         loads = inputs["element_loads"]
         args = [inputs[k] for k in ("A", "I1", "I2", "I12")] + [inputs[k] for k in REC_KEYS]
         sigma, tau = point_stresses(loads, *args)
         return sigma, tau
 
     def compute(self, inputs, outputs):
-        sigma, tau = self._eval(inputs)
+        sigma, tau = self._stresses(inputs)
         outputs["von_mises"] = von_mises(sigma, tau)
 
     def compute_partials(self, inputs, partials):
-        sigma, tau = self._eval(inputs)
+        sigma, tau = self._stresses(inputs)
         vm = von_mises(sigma, tau)
         safe = np.where(vm > 0, vm, 1.0)
         ds = np.where(vm > 0, sigma / safe, 0.0)          # d vm / d sigma

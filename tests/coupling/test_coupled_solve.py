@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
+from aeroelastic_components.solvers.openmdao_adapter import iteration_count
 from aeroelastic_components.coupling.static_model import FlightPoint, build_problem
 
 from tests.coupling.coupled_models import small_definition
@@ -18,15 +19,15 @@ def _run(definition, point=CASE3, rigid=False):
 
 
 def _newton_iterations(prob):
-    return prob.model._get_subsystem("model.p.coupled").nonlinear_solver._iter_count
+    return iteration_count(prob.model.model.p.coupled.nonlinear_solver)
 
 
 @pytest.mark.parametrize("cant", [0.0, 60.0])
 def test_linear_coupling_converges_in_one_newton_step(cant, capsys):
     prob = _run(small_definition(cant=cant))
-    solver = prob.model._get_subsystem("model.p.coupled").nonlinear_solver
-    print(f"cant {cant}: Newton iterations {solver._iter_count}")
-    assert solver._iter_count == 1
+    solver = prob.model.model.p.coupled.nonlinear_solver
+    print(f"cant {cant}: Newton iterations {iteration_count(solver)}")
+    assert iteration_count(solver) == 1
     assert prob.get_val("p.max_translation")[0] > 1e-3     # a real deflection, not a rigid wing
 
 
@@ -78,7 +79,7 @@ def test_hinge_moment_structure_equals_aerodynamics(cant):
 def test_hinge_spring_rotation_is_moment_over_stiffness():
     k_h = 2.0e6
     prob = _run(small_definition(cant=30.0, hinge_stiffness=k_h))
-    d = prob.model._get_subsystem("model").folding_wing
+    d = prob.model.model.folding_wing
     a, b = d.beam_layout.hinge
     u = prob.get_val("p.u_struct").reshape(-1, 6)
     fold = np.dot(u[b, 3:] - u[a, 3:], d.hinge_axis)

@@ -55,7 +55,7 @@ def _problem(coupling, transfer, cant, mode, design=DESIGN, reference=False, **m
     definition = coarse_definition(cant=cant, coupling=coupling, transfer=transfer, **model_kw, **kw)
     prob = model_problem(definition, [POINT], mode=mode, design_vars=design)
     if reference:
-        prob.model._get_subsystem("model.p.coupled").nonlinear_solver.options.set(maxiter=6,
+        prob.model.model.p.coupled.nonlinear_solver.options.set(maxiter=6,
                                                                                     err_on_non_converge=False)
     prob.set_val("twist_cp", TWIST_CP)
     prob.set_val("winglet_twist", WINGLET_TWIST)

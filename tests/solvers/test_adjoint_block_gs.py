@@ -16,6 +16,7 @@ import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
+from aeroelastic_components.solvers.openmdao_adapter import iteration_count, linear_vectors
 from aeroelastic_components.coupling import coupled
 from aeroelastic_components.solvers.coupled_linear_solvers import LoopBlockGS
 from aeroelastic_components.solvers.loop_newton import fed_by
@@ -57,13 +58,13 @@ def _worst_block_error(J, ref):
 @pytest.mark.parametrize("coupling", ["linear", "nonlinear"])
 def test_adjoint_matches_direct_and_forward(coupling, monkeypatch):
     sweeps = []
-    solve = LoopBlockGS._solve
+    solve = LoopBlockGS.solve_block
 
     def counted(self):
         solve(self)
-        if self._mode == "rev":
-            sweeps.append(self._iter_count)
-    monkeypatch.setattr(LoopBlockGS, "_solve", counted)
+        if self.sweep_mode == "rev":
+            sweeps.append(iteration_count(self))
+    monkeypatch.setattr(LoopBlockGS, "solve_block", counted)
 
     J = {}
     for solver, mode in (("lbgs", "rev"), ("lbgs", "fwd"), ("reference", "fwd"), ("direct", "rev")):
@@ -122,7 +123,7 @@ def test_adjoint_sweep_reads_only_the_carried_feedback(coupling, monkeypatch):
             ends = []
             for start in (full, carried_only):
                 state.set_val(start)
-                self._single_iteration()
+                self.gs_sweep()
                 ends.append([v.asarray(copy=True) for v in self._loop_vectors()])
             checked.append((every.size, self._carried_idx.size,
                             max(np.max(np.abs(a - b)) for a, b in zip(*ends))))
@@ -131,7 +132,7 @@ def test_adjoint_sweep_reads_only_the_carried_feedback(coupling, monkeypatch):
     prob = _problem("lbgs", "rev", coupling)
     prob.compute_totals(of=["p.hinge_moment"], wrt=["cant"])
     (n_internal, n_carried, difference), = checked
-    n_nodes = prob.model._get_subsystem("model.p.coupled.struct").options["layout"].n_nodes
+    n_nodes = prob.model.model.p.coupled.struct.options["layout"].n_nodes
     assert n_carried == 6 * n_nodes < n_internal
     assert difference == 0.0
 
@@ -150,13 +151,13 @@ def test_array_sweep_is_the_openmdao_sweep(coupling, monkeypatch):
             assert self._array_sweep, "the coupled loop of the model is not covered by ReverseSweep"
             rng = np.random.default_rng(2)
             z = rng.standard_normal(self._carried_idx.size)
-            saved_rhs = self._rhs_vec.copy()
-            self._rhs_vec[:] = rng.standard_normal(self._rhs_vec.size)
+            saved_rhs = self.rhs.copy()
+            self.rhs[:] = rng.standard_normal(self.rhs.size)
             ends = []
             for array_sweep in (False, self._array_sweep):
                 self._array_sweep = array_sweep
-                ends.append((self._sweep(state, z).copy(), system._dresiduals.asarray(copy=True)))
-            self._rhs_vec[:] = saved_rhs
+                ends.append((self._sweep(state, z).copy(), linear_vectors(system)[1].asarray(copy=True)))
+            self.rhs[:] = saved_rhs
             compared.append(ends)
         return original(self, system, state, c, adjoint)
     lasts = []
@@ -165,11 +166,12 @@ def test_array_sweep_is_the_openmdao_sweep(coupling, monkeypatch):
     def compare_last(sweep, z, rhs, scope_in):
         # OpenMDAO's last sweep from the same state, with the solve's right-hand side and scope
         solver = sweep.system.linear_solver
-        solver._set_carried(sweep.system._dinputs, z)
-        solver._single_iteration()
-        reference = sweep.system._dinputs.asarray(copy=True)
+        d_inputs = linear_vectors(sweep.system)[2]
+        solver._set_carried(d_inputs, z)
+        solver.gs_sweep()
+        reference = d_inputs.asarray(copy=True)
         original_last(sweep, z, rhs, scope_in)
-        lasts.append((reference, sweep.system._dinputs.asarray(copy=True)))
+        lasts.append((reference, d_inputs.asarray(copy=True)))
     monkeypatch.setattr(LoopBlockGS, "_solve_fixed_point", compare_first_adjoint)
     monkeypatch.setattr(ReverseSweep, "last", compare_last)
     prob = _problem("lbgs", "rev", coupling)
@@ -190,14 +192,14 @@ def test_kept_adjoint_is_not_reused_after_a_new_linearisation(monkeypatch):
     recycled Krylov vectors (A U = C of the old operator) deflate the new solve: without the clearing
     of either at a linearisation this test fails."""
     sweeps = []
-    solve = LoopBlockGS._solve
+    solve = LoopBlockGS.solve_block
 
     def counted(self):
         solve(self)
-        sweeps.append(self._iter_count)
-    monkeypatch.setattr(LoopBlockGS, "_solve", counted)
+        sweeps.append(iteration_count(self))
+    monkeypatch.setattr(LoopBlockGS, "solve_block", counted)
     prob = _problem("lbgs", "rev", "linear")
-    loop = prob.model._get_subsystem("model.p.coupled").linear_solver
+    loop = prob.model.model.p.coupled.linear_solver
     prob.compute_totals(of=["p.CL"], wrt=list(DESIGN))
     prob.set_val("cant", 50.0)
     prob.run_model()
@@ -214,6 +216,6 @@ def test_kept_adjoint_is_not_reused_after_a_new_linearisation(monkeypatch):
 
 def test_adjoint_not_converged_is_an_error():
     prob = _problem("lbgs", "rev", "linear")
-    prob.model._get_subsystem("model.p.coupled").linear_solver.options["maxiter"] = 3
+    prob.model.model.p.coupled.linear_solver.options["maxiter"] = 3
     with pytest.raises(om.AnalysisError, match="adjoint not converged in 3 sweeps"):
         prob.compute_totals(of=["p.hinge_moment"], wrt=["cant"])

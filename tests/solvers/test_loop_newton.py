@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
+from aeroelastic_components.solvers.openmdao_adapter import iteration_count, nonlinear_vectors, scaled_residuals
 from aeroelastic_components.aerodynamics import vortex_kernels, vortex_lattice_solver
 from aeroelastic_components.coupling.static_model import FlightPoint
 
@@ -86,16 +87,14 @@ def test_newton_norm_measures_u_aero_relative_to_the_semi_span():
     by OpenMDAO (the beam's by q S); computed here from the residual vector independently."""
     prob = _problem("linear")
     prob.run_model()
-    coupled = prob.model._get_subsystem("model.p.coupled")
+    coupled = prob.model.model.p.coupled
     newton = coupled.nonlinear_solver
     span = prob.model.model.options["definition"].wing.semi_span
     assert newton.options["norm_refs"] == {"disp_xfer.u_aero": span}
-    coupled._outputs.set_val(coupled._outputs.asarray() * (1.0 + 1e-3))       # a state off the solution
-    with coupled._scaled_context_all():
-        coupled._apply_nonlinear()
-        r = coupled._residuals
-        parts = {name.split(".")[-1]: r.asarray()[a:b].copy() for name, a, b in r.ranges()}
-        norm = newton._iter_get_norm()
+    outputs, residuals = nonlinear_vectors(coupled)
+    outputs.set_val(outputs.asarray() * (1.0 + 1e-3))       # a state off the solution
+    r, norm = scaled_residuals(coupled, newton)
+    parts = {name.split(".")[-1]: r[a:b].copy() for name, a, b in residuals.ranges()}
     expected = np.sqrt(sum(np.sum(v ** 2) for k, v in parts.items() if k != "u_aero")
                        + np.sum((parts["u_aero"] / span) ** 2))
     assert np.linalg.norm(parts["u_aero"]) > 0.0
@@ -111,12 +110,12 @@ def test_one_newton_step_per_design_on_the_finest_seed_model():
     import bench_totals
     prob, _ = bench_totals.build(0.005, "fine", "rev", "lbgs")
     prob.run_model()
-    newton = prob.model._get_subsystem("model.case3.coupled").nonlinear_solver
+    newton = prob.model.model.case3.coupled.nonlinear_solver
     base = bench_totals.sizing_base(prob)
     iterations = []
     for k in range(4):
         bench_totals.set_design(prob, k, base)
         prob.run_model()
-        iterations.append(newton._iter_count)
+        iterations.append(iteration_count(newton))
     print(f"\nNewton iterations per design: {iterations}")
     assert iterations == [1, 1, 1, 1]

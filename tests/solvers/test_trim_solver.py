@@ -10,6 +10,7 @@ import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
+from aeroelastic_components.solvers.openmdao_adapter import iteration_count, watch_norms
 from aeroelastic_components.solvers.coupled_linear_solvers import RefinedDirectSolver
 from aeroelastic_components.coupling.static_model import FlightPoint
 
@@ -29,11 +30,11 @@ def _problem(mode, direct=False, reference=False, cant=45.0, coupling="linear", 
     kw = dict(linear_solver="direct", atol=1e-14, rtol=1e-16) if reference else dict(linear_solver=linear_solver)
     prob = model_problem(coarse_definition(cant=cant, coupling=coupling, **kw), [POINT], mode=mode,
                          design_vars=design)
-    trim = prob.model._get_subsystem("model.p.trim")
+    trim = prob.model.model.p.trim
     if direct:
         trim.linear_solver = RefinedDirectSolver(assemble_jac=True)
     if reference:
-        prob.model._get_subsystem("model.p.trim.coupled").nonlinear_solver.options.set(maxiter=6,
+        prob.model.model.p.trim.coupled.nonlinear_solver.options.set(maxiter=6,
                                                                                     err_on_non_converge=False)
         trim.nonlinear_solver.options.set(atol=1e-16, rtol=1e-16, maxiter=6, err_on_non_converge=False)
     prob.set_val("twist_cp", [1.0, 0.5, -1.0])
@@ -76,10 +77,9 @@ def test_trim_newton_converges_quadratically():
     # the bordered step is the exact Newton step of the trim group: from alpha 4 deg to 150 kN the relative
     # lift errors fall as e_{k+1} ~ C e_k^2 (C bounded) until round-off
     prob = model_problem(coarse_definition(cant=45.0), [POINT], design_vars=DESIGN)
-    newton = prob.model._get_subsystem("model.p.trim").nonlinear_solver
+    newton = prob.model.model.p.trim.nonlinear_solver
     norms = []
-    record = newton._iter_get_norm
-    newton._iter_get_norm = lambda: norms.append(record()) or norms[-1]
+    watch_norms(newton, norms.append)
     prob.run_model()
     errors = [e for e in norms if e > 1e-13]
     print("relative lift error per trim Newton iteration:", ", ".join(f"{e:.1e}" for e in norms))
@@ -106,7 +106,7 @@ def test_analysis_after_totals_equals_a_fresh_one():
     prob.set_val("cant", 50.0)
     prob.set_val("t_skin", 1.05 * prob.get_val("t_skin"))
     prob.run_model()
-    iterations = prob.model._get_subsystem("model.p.trim").nonlinear_solver._iter_count
+    iterations = iteration_count(prob.model.model.p.trim.nonlinear_solver)
     fresh = model_problem(coarse_definition(cant=50.0), [POINT], design_vars=DESIGN)
     fresh.set_val("twist_cp", [1.0, 0.5, -1.0])
     fresh.set_val("t_skin", prob.get_val("t_skin"))
@@ -121,7 +121,7 @@ def test_unit_sweep_runs_once_per_totals(mode):
     # one sweep per right-hand side plus one unit sweep per linearisation: OpenMDAO hands every
     # solve of compute_totals new (equal) scope sets, which must not trigger a new unit sweep
     prob = _problem(mode)
-    solver = prob.model._get_subsystem("model.p.trim").linear_solver
+    solver = prob.model.model.p.trim.linear_solver
     name = "_sweep_fwd" if mode == "fwd" else "_sweep_rev"
     sweep, calls = getattr(solver, name), []
     setattr(solver, name, lambda *args: calls.append(args[-1]) or sweep(*args))
@@ -139,8 +139,8 @@ def test_unreachable_lift_target_raises_at_once(target):
                          design_vars=DESIGN)
     with pytest.raises(om.AnalysisError, match=r"lift_target is out of reach of alpha in \[-20, 20\] deg"):
         prob.run_model()
-    newton = prob.model._get_subsystem("model.p.trim").nonlinear_solver
-    assert newton._iter_count <= 2
+    newton = prob.model.model.p.trim.nonlinear_solver
+    assert iteration_count(newton) <= 2
     assert abs(prob.get_val("p.alpha")[0]) == 20.0
 
 
