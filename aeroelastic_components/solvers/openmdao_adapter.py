@@ -12,7 +12,9 @@ Everything else uses ``openmdao.api`` and the names defined here. Two kinds of t
 ``INTERNALS`` lists every internal used here with its owner class, kind and the adapter name that
 uses it; tests/solvers/test_openmdao_contract.py checks each against the installed OpenMDAO (and
 scans the rest of the code for any other internal). A new internal goes into ``INTERNALS`` first.
-Version differences are handled here and nowhere else (see ``OPENMDAO_VERSION`` uses).
+Version differences are handled here and nowhere else: OpenMDAO 3.40 and 3.45 need none (every
+entry has the same kind and signature in both); a future one is keyed on ``OPENMDAO_VERSION``.
+``openmdao.jacobians.subjac`` (3.40+) sets the floor of this module.
 """
 from typing import NamedTuple
 

@@ -170,6 +170,10 @@ def test_connection_table_and_vector_slices(live):
     assert [s.name for s in oma.local_subsystems(loop)] == ["c1", "c2", "f"], \
         "openmdao_adapter.local_subsystems: _subsystems_myproc is not the execution order"
     assert oma.subsystem(prob.model, "loop.c1") is loop.c1 and oma.subsystem(prob.model, "loop.nope") is None
+    assert oma.model_of(loop.c1) is prob.model, "openmdao_adapter.model_of: _problem_meta['model_ref'] changed"
+    assert oma.own_variables(loop.c1, "input") == ["loop.c1.x", "loop.c1.other"], \
+        "openmdao_adapter.own_variables: _var_abs2meta no longer holds a component's absolute names in order"
+    assert oma.iteration_count(loop.nonlinear_solver) >= 1 and oma.derivative_mode(prob) == "rev"
 
 
 def test_totals_through_the_adapted_solvers_equal_the_direct_ones(live):
