@@ -26,7 +26,10 @@ from openmdao.core.component import Component
 from openmdao.core.driver import Driver
 from openmdao.core.system import System
 from openmdao.jacobians.jacobian import Jacobian
-from openmdao.jacobians.subjac import DenseSubjac, DiagonalSubjac, SparseSubjac, Subjac
+try:
+    from openmdao.jacobians.subjac import DenseSubjac, DiagonalSubjac, SparseSubjac, Subjac
+except ImportError:    # OpenMDAO < 3.40 (no subjacobian classes): the contract test names what is missing
+    DenseSubjac = DiagonalSubjac = SparseSubjac = Subjac = None
 from openmdao.solvers.solver import BlockLinearSolver, LinearSolver, NonlinearSolver, Solver
 from openmdao.vectors.vector import Vector
 
@@ -36,7 +39,7 @@ OPENMDAO_VERSION = tuple(int(p) for p in openmdao.__version__.split(".")[:2])
 class Internal(NamedTuple):
     """One OpenMDAO internal the adapter uses.
 
-    owner: the class that defines it; name: the attribute; kind: 'method' (a function of the class,
+    owner: the class that defines it (None if this OpenMDAO has no such class); name: the attribute; kind: 'method' (a function of the class,
     ``params`` the names of its first parameters after self), 'attribute' (set on an instance, checked
     on a set-up and run object), 'class' (an importable class, ``owner`` its module path as a str);
     used_by: the adapter name that uses it (named in the contract test's failure message)."""

@@ -106,8 +106,9 @@ def live(tmp_path_factory):
         objects += [s for s in (system.nonlinear_solver, system.linear_solver) if s is not None]
         objects += [v for v in oma.linear_vectors(system) + oma.nonlinear_vectors(system)]
     comp = model.loop.c1
-    objects.append(comp._get_jacobian())                   # (the contract test may read internals)
-    objects += list(comp._get_jacobian()._subjacs.values())
+    if hasattr(comp, "_get_jacobian"):                     # (the contract test may read internals)
+        objects.append(comp._get_jacobian())
+        objects += list(comp._get_jacobian()._subjacs.values())
     return dict(prob=prob, objects=objects, totals=totals, path=path)
 
 
@@ -116,18 +117,24 @@ def _instances(live, owner):
 
 
 def _where(internal):
-    owner = internal.owner if isinstance(internal.owner, str) else f"{internal.owner.__name__}"
+    owner = internal.owner if isinstance(internal.owner, str) else getattr(internal.owner, "__name__", "?")
     return (f"OpenMDAO {openmdao.__version__}: {owner}.{internal.name}, used by "
             f"openmdao_adapter.{internal.used_by}")
 
 
 @pytest.mark.parametrize("internal", oma.INTERNALS, ids=lambda i: f"{getattr(i.owner, '__name__', i.owner)}.{i.name}")
-def test_internal_exists_as_expected(internal, live):
+def test_internal_exists_as_expected(internal, request):
+    """(Classes and methods are checked without running a model, so that a release that breaks the
+    model run still gets each missing one named.)"""
     if internal.kind == "class":
-        module = __import__(internal.owner, fromlist=[internal.name])
+        try:
+            module = __import__(internal.owner, fromlist=[internal.name])
+        except ImportError:
+            module = None
         assert isinstance(getattr(module, internal.name, None), type), f"{_where(internal)}: no such class"
         return
     owner = internal.owner
+    assert owner is not None, f"{_where(internal)}: its owner class is missing (see the 'class' entries)"
     if internal.kind == "method":
         fn = getattr(owner, internal.name, None)
         assert callable(fn), f"{_where(internal)}: removed (no method)"
@@ -136,7 +143,7 @@ def test_internal_exists_as_expected(internal, live):
             f"{_where(internal)}: signature changed to {tuple(params)}, expected {internal.params} first"
         return
     assert internal.kind == "attribute", f"unknown kind {internal.kind!r} in INTERNALS"
-    instances = _instances(live, owner)
+    instances = _instances(request.getfixturevalue("live"), owner)
     assert instances, f"contract test: the live model has no {owner.__name__} to check {internal.name} on"
     missing = [type(o).__name__ for o in instances if not hasattr(o, internal.name)]
     assert not missing, f"{_where(internal)}: removed (not on {', '.join(sorted(set(missing)))})"
