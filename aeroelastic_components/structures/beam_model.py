@@ -329,7 +329,7 @@ class BeamModel:
         return self.pattern_K.csc(kvals), self.pattern_P.csc(self.pattern_P.values(np.ones(self.n_dof), w))
 
     def factorize(self, K_sys):
-        """splu of K_sys as a SparseLU (compiled triangular solves on SuperLU's factors); ValueError
+        """splu of K_sys as a SparseLU (SuperLU's own solves, K x = b and K^T x = b); ValueError
         if singular."""
         try:
             lu = spla.splu(K_sys.tocsc())

@@ -106,7 +106,7 @@ def test_beam_stress_partials_with_I12():
 
 def test_no_hinge_straight_beam_partials():
     """Layout without a hinge (no hinge_axis input / hinge_moment output), swept straight beam."""
-    from structures_testlib import straight_beam
+    from tests.structures.structures_testlib import straight_beam
     lay, x = straight_beam(4, 3.0, axis=(0.3, 1.0, 0.1))
     rng = np.random.default_rng(4)
     p = om.Problem()
