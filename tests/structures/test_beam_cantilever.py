@@ -5,9 +5,17 @@ from openmdao.utils.assert_utils import assert_near_equal
 
 from aeroelastic_components.structures import AL2024, BeamModel
 from tests.structures.structures_testlib import SEC, straight_beam, tip_load, uniform
+from tests.tolerances import beam_solve_bound
 
 E, G = AL2024.E, AL2024.G
 L = 2.0
+
+
+def assert_solved_near(model, x, sec, u, i, expected):
+    """u[i] == expected to the solve's round-off, the first-order bound |K^-1||dK||u|_i
+    (tests/tolerances.py): the elements are exact for end loads, the closed form's few flops are far
+    below it."""
+    assert_near_equal(u[i], expected, beam_solve_bound(model, x, sec, u)[i] / abs(expected))
 
 
 @pytest.mark.parametrize("n", [1, 2, 7, 40])
@@ -24,19 +32,21 @@ def test_tip_loads_exact_any_element_count(n):
     P, T = 1.0e3, 250.0
     tip = 6 * n
     u = model.solve(x, sec, tip_load(lay, [0, P, 0, 0, 0, 0]))
-    assert_near_equal(u[tip + 1], P * L ** 3 / (3 * E * SEC["I1"]) + P * L / (G * SEC["shear_area_1"]), 1e-9)
-    assert_near_equal(u[tip + 5], P * L ** 2 / (2 * E * SEC["I1"]), 1e-9)
+    assert_solved_near(model, x, sec, u, tip + 1,
+                       P * L ** 3 / (3 * E * SEC["I1"]) + P * L / (G * SEC["shear_area_1"]))
+    assert_solved_near(model, x, sec, u, tip + 5, P * L ** 2 / (2 * E * SEC["I1"]))
     u = model.solve(x, sec, tip_load(lay, [0, 0, P, 0, 0, 0]))
-    assert_near_equal(u[tip + 2], P * L ** 3 / (3 * E * SEC["I2"]) + P * L / (G * SEC["shear_area_2"]), 1e-9)
-    assert_near_equal(u[tip + 4], -P * L ** 2 / (2 * E * SEC["I2"]), 1e-9)
+    assert_solved_near(model, x, sec, u, tip + 2,
+                       P * L ** 3 / (3 * E * SEC["I2"]) + P * L / (G * SEC["shear_area_2"]))
+    assert_solved_near(model, x, sec, u, tip + 4, -P * L ** 2 / (2 * E * SEC["I2"]))
     u = model.solve(x, sec, tip_load(lay, [P, 0, 0, 0, 0, 0]))
-    assert_near_equal(u[tip], P * L / (E * SEC["A"]), 1e-9)
+    assert_solved_near(model, x, sec, u, tip, P * L / (E * SEC["A"]))
     u = model.solve(x, sec, tip_load(lay, [0, 0, 0, T, 0, 0]))
-    assert_near_equal(u[tip + 3], T * L / (G * SEC["J"]), 1e-9)
+    assert_solved_near(model, x, sec, u, tip + 3, T * L / (G * SEC["J"]))
     # tip moment in plane 2: w = M L^2/(2EI2) with M about -y, theta_y = M L/(E I2)
     u = model.solve(x, sec, tip_load(lay, [0, 0, 0, 0, T, 0]))
-    assert_near_equal(u[tip + 4], T * L / (E * SEC["I2"]), 1e-9)
-    assert_near_equal(u[tip + 2], -T * L ** 2 / (2 * E * SEC["I2"]), 1e-9)
+    assert_solved_near(model, x, sec, u, tip + 4, T * L / (E * SEC["I2"]))
+    assert_solved_near(model, x, sec, u, tip + 2, -T * L ** 2 / (2 * E * SEC["I2"]))
 
 
 def test_euler_limit_infinite_shear_area():
@@ -46,9 +56,9 @@ def test_euler_limit_infinite_shear_area():
     f = tip_load(lay, [0, 0, 1e3, 0, 0, 0])
     euler = 1e3 * L ** 3 / (3 * E * SEC["I2"])
     u_inf = model.solve(x, uniform(lay, shear_area_1=np.inf, shear_area_2=np.inf), f)
-    assert_near_equal(u_inf[-4], euler, 1e-10)
+    assert_solved_near(model, x, uniform(lay, shear_area_1=np.inf, shear_area_2=np.inf), u_inf, -4, euler)
     u_big = model.solve(x, uniform(lay, shear_area_1=1e6, shear_area_2=1e6), f)
-    assert_near_equal(u_big[-4], euler + 1e3 * L / (G * 1e6), 1e-9)
+    assert_solved_near(model, x, uniform(lay, shear_area_1=1e6, shear_area_2=1e6), u_big, -4, euler + 1e3 * L / (G * 1e6))
 
 
 def test_wing_axes_flapwise_is_plane_2():
@@ -56,8 +66,9 @@ def test_wing_axes_flapwise_is_plane_2():
     lay, x = straight_beam(3, L)
     model = BeamModel(lay, AL2024)
     u = model.solve(x, uniform(lay), tip_load(lay, [0, 0, 1e3, 0, 0, 0]))
-    assert_near_equal(u[-4], 1e3 * L ** 3 / (3 * E * SEC["I2"]) + 1e3 * L / (G * SEC["shear_area_2"]), 1e-9)
-    assert_near_equal(u[-3], 1e3 * L ** 2 / (2 * E * SEC["I2"]), 1e-9)   # rotation about +x (tip up)
+    assert_solved_near(model, x, uniform(lay), u, -4,
+                       1e3 * L ** 3 / (3 * E * SEC["I2"]) + 1e3 * L / (G * SEC["shear_area_2"]))
+    assert_solved_near(model, x, uniform(lay), u, -3, 1e3 * L ** 2 / (2 * E * SEC["I2"]))   # rotation about +x (tip up)
 
 
 def test_distributed_load_convergence(capsys):
@@ -99,6 +110,7 @@ def test_unsymmetric_bending_I12():
     Fz = 1e3
     u = model.solve(x, sec, tip_load(lay, [0, 0, Fz, 0, 0, 0]))
     det = I1 * I2 - I12 ** 2
-    assert_near_equal(u[-4], Fz * L ** 3 * I1 / (3 * E * det), 1e-9)
-    assert_near_equal(u[-5], -Fz * L ** 3 * I12 / (3 * E * det), 1e-9)
-    assert_near_equal(u[-5] / u[-4], -I12 / I1, 1e-9)
+    assert_solved_near(model, x, sec, u, -4, Fz * L ** 3 * I1 / (3 * E * det))
+    assert_solved_near(model, x, sec, u, -5, -Fz * L ** 3 * I12 / (3 * E * det))
+    du = beam_solve_bound(model, x, sec, u)      # a ratio: the two components' relative bounds add
+    assert_near_equal(u[-5] / u[-4], -I12 / I1, du[-5] / abs(u[-5]) + du[-4] / abs(u[-4]))
