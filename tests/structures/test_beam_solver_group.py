@@ -8,6 +8,7 @@ from aeroelastic_components.structures import (AL2024, BeamInternalLoads, BeamMa
                                                BeamStress, SECTION_KEYS, StressKS, WingBoxSection,
                                                wingbox_section)
 from tests.structures.structures_testlib import wing_winglet
+from tests.tolerances import beam_solve_bound, equilibrium_bound, rel_tol
 
 PROPS = list(SECTION_KEYS)
 REC = ["rec_y", "rec_z", "rec_tau_T", "rec_tau_Vy", "rec_tau_Vz"]
@@ -63,15 +64,20 @@ def test_group_solution_equals_kernel():
     p.run_model()
     sec = wingbox_section(p["chord"], p["thickness_to_chord"], p["t_skin"], p["t_spar"])
     model = BeamModel(lay, AL2024, hinge_stiffness=2.0e4)
-    u = model.solve(x, {k: sec[k] for k in PROPS}, f, hinge_axis=[1, 0, 0])
-    assert_near_equal(p["u_struct"], u, 1e-12)
+    sec = {k: sec[k] for k in PROPS}
+    u = model.solve(x, sec, f, hinge_axis=[1, 0, 0])
+    # the same kernels on the same inputs (bit-identical today); a change of summation order on the
+    # way stays within the solve's first-order bound |K^-1||dK||u| (tests/tolerances.py)
+    assert_near_equal(p["u_struct"], u, rel_tol(beam_solve_bound(model, x, sec, u, [1, 0, 0]), u))
     # hinge moment = moment of the outboard loads about the fold line (x axis through the fold point):
     # M_h = sum_i [Mx_i + (r_i x F_i)_x], (r x F)_x = r_y F_z - r_z F_y
     b = lay.hinge[1]
     r = x[b:] - x[b]
     F = f.reshape(-1, 6)[b:]
     M_h = np.sum(F[:, 3] + r[:, 1] * F[:, 2] - r[:, 2] * F[:, 1])
-    assert_near_equal(p["hinge_moment"], M_h, 1e-9)
+    # the outboard part's equilibrium, to the round-off of its element forces (tests/tolerances.py)
+    assert_near_equal(p["hinge_moment"], M_h,
+                      equilibrium_bound(model, x, sec, u, np.arange(b, lay.n_nodes), x[b], [1, 0, 0]) / abs(M_h))
     g_max = p["von_mises"].max() / AL2024.yield_stress - 1.0
     assert g_max <= p["failure"][0] <= g_max + np.log(p["von_mises"].size) / 50.0
 
@@ -91,7 +97,10 @@ def test_structure_cache_follows_every_structural_input(monkeypatch):
 
     def check(x_now, f_now, axis):
         sec = wingbox_section(p["chord"], p["thickness_to_chord"], p["t_skin"], p["t_spar"])
-        assert_near_equal(p["u_struct"], model.solve(x_now, {k: sec[k] for k in PROPS}, f_now, hinge_axis=axis), 1e-12)
+        sec = {k: sec[k] for k in PROPS}
+        u = model.solve(x_now, sec, f_now, hinge_axis=axis)
+        # bit-identical today (same kernels, same inputs); a reordering stays within the solve's bound
+        assert_near_equal(p["u_struct"], u, rel_tol(beam_solve_bound(model, x_now, sec, u, axis), u))
 
     n0 = len(assemblies)
     p["f_struct"] = 1.5 * f
