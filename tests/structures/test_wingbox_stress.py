@@ -7,6 +7,13 @@ from aeroelastic_components.structures import AL2024, BeamModel, wingbox_section
 from aeroelastic_components.structures.mass import beam_mass
 from aeroelastic_components.structures.stress import ks_max, point_stresses, von_mises
 from tests.structures.structures_testlib import straight_beam, tip_load, uniform, wing_winglet
+from tests.tolerances import equilibrium_bound, gamma
+
+# Closed forms on both sides: <= 20 roundings (libm's sqrt/hypot within 1 ulp) of terms no larger
+# than ~50x the result (the worst cancellation is A's outer-minus-inner rectangle,
+# (bo ho + bi hi) / A = 47): round-off <= 50 gamma_20 ~ 1.1e-13 on any IEEE machine, while a wrong
+# or missing term is >= (t/h)^2 ~ 2e-4 of the result.
+FORMULA_TOL = 50 * gamma(20)
 
 
 def box(c=2.0, tc=0.15, ts=0.004, tw=0.008, xf=0.15, xr=0.65):
@@ -22,7 +29,7 @@ def test_wingbox_vs_exact_rectangular_tube():
     s, w, h = box()
     ts, tw = 0.004, 0.008
     bo, ho, bi, hi = w + tw, h + ts, w - tw, h - ts
-    assert_near_equal(s["A"], bo * ho - bi * hi, 1e-12)
+    assert_near_equal(s["A"], bo * ho - bi * hi, FORMULA_TOL)
     tol = 3 * max(ts / h, tw / w) ** 2
     assert_near_equal(s["I2"], (bo * ho ** 3 - bi * hi ** 3) / 12, tol)
     assert_near_equal(s["I1"], (ho * bo ** 3 - hi * bi ** 3) / 12, tol)
@@ -32,13 +39,13 @@ def test_wingbox_vs_exact_rectangular_tube():
 def test_wingbox_bredt_batho_and_shear_areas():
     """J = 4 A_e^2 / oint ds/t, A_e = w h, oint = 2w/ts + 2h/tw; uniform t: J = 2 t w^2 h^2 / (w + h)."""
     s, w, h = box(ts=0.005, tw=0.005)
-    assert_near_equal(s["J"], 2 * 0.005 * w ** 2 * h ** 2 / (w + h), 1e-12)
+    assert_near_equal(s["J"], 2 * 0.005 * w ** 2 * h ** 2 / (w + h), FORMULA_TOL)
     s, w, h = box()
-    assert_near_equal(s["J"], 4 * (w * h) ** 2 / (2 * w / 0.004 + 2 * h / 0.008), 1e-12)
-    assert_near_equal(s["shear_area_1"], 2 * w * 0.004, 1e-12)
-    assert_near_equal(s["shear_area_2"], 2 * h * 0.008, 1e-12)
-    assert_near_equal(s["rec_y"], 0.5 * w * np.array([-1, -1, 1, 1]), 1e-12)
-    assert_near_equal(s["rec_z"], 0.5 * h * np.array([1, -1, 1, -1]), 1e-12)
+    assert_near_equal(s["J"], 4 * (w * h) ** 2 / (2 * w / 0.004 + 2 * h / 0.008), FORMULA_TOL)
+    assert_near_equal(s["shear_area_1"], 2 * w * 0.004, FORMULA_TOL)
+    assert_near_equal(s["shear_area_2"], 2 * h * 0.008, FORMULA_TOL)
+    assert_near_equal(s["rec_y"], 0.5 * w * np.array([-1, -1, 1, 1]), FORMULA_TOL)
+    assert_near_equal(s["rec_z"], 0.5 * h * np.array([1, -1, 1, -1]), FORMULA_TOL)
 
 
 def _stress(loads6, s):
@@ -53,17 +60,18 @@ def test_box_stresses_vs_elementary_formulas():
     s, w, h = box()
     N, My, Mz, T, Vz = 1e5, 2e4, 3e4, 5e3, 8e3
     sig, tau = _stress([N, 0, 0, 0, 0, 0], s)
-    assert_near_equal(sig[0, 0], np.full(4, N / s["A"]), 1e-12)                # sigma = N/A
+    assert_near_equal(sig[0, 0], np.full(4, N / s["A"]), FORMULA_TOL)                # sigma = N/A
     sig, _ = _stress([0, 0, 0, 0, My, 0], s)
-    assert_near_equal(sig[0, 0], My * s["rec_z"] / s["I2"], 1e-12)             # sigma = My z / I2
+    assert_near_equal(sig[0, 0], My * s["rec_z"] / s["I2"], FORMULA_TOL)             # sigma = My z / I2
     sig, _ = _stress([0, 0, 0, 0, 0, Mz], s)
-    assert_near_equal(sig[0, 0], -Mz * s["rec_y"] / s["I1"], 1e-12)            # sigma = -Mz y / I1
+    assert_near_equal(sig[0, 0], -Mz * s["rec_y"] / s["I1"], FORMULA_TOL)            # sigma = -Mz y / I1
     _, tau = _stress([0, 0, 0, T, 0, 0], s)
-    assert_near_equal(np.abs(tau[0, 0]), np.full(4, T / (2 * w * h * 0.008)), 1e-12)   # Bredt: T / (2 A_e t)
+    assert_near_equal(np.abs(tau[0, 0]), np.full(4, T / (2 * w * h * 0.008)), FORMULA_TOL)   # Bredt: T / (2 A_e t)
     _, tau = _stress([0, 0, Vz, 0, 0, 0], s)
-    assert_near_equal(tau[0, 0], np.full(4, Vz / (2 * h * 0.008)), 1e-12)      # web mean shear Vz / (2 h tw)
+    assert_near_equal(tau[0, 0], np.full(4, Vz / (2 * h * 0.008)), FORMULA_TOL)      # web mean shear Vz / (2 h tw)
     sig, tau = _stress([N, 0, Vz, T, My, Mz], s)
-    assert_near_equal(von_mises(sig, tau), np.sqrt(sig ** 2 + 3 * tau ** 2), 1e-14)
+    # the same 4 roundings and a sqrt on each side: gamma_5 a side
+    assert_near_equal(von_mises(sig, tau), np.sqrt(sig ** 2 + 3 * tau ** 2), 2 * gamma(5))
 
 
 def test_unsymmetric_bending_stress_matches_principal_axes():
@@ -85,7 +93,9 @@ def test_unsymmetric_bending_stress_matches_principal_axes():
         q = np.array([-p[1], p[0]])
         Mq = My * q[0] + Mz * q[1]
         sigma_ref += -Mq * coord / lam[k]
-    assert_near_equal(sig[0, 0], sigma_ref, 1e-12)
+    # the reference goes through a 2 x 2 eigendecomposition: its round-off grows with the inertia
+    # tensor's condition number (Weyl / Davis-Kahan for the vectors)
+    assert_near_equal(sig[0, 0], sigma_ref, FORMULA_TOL * np.linalg.cond([[I1, I12], [I12, I2]]))
 
 
 def test_ks_bounds():
@@ -93,7 +103,9 @@ def test_ks_bounds():
     rho = 80.0
     ks, dks = ks_max(g, rho)
     assert g.max() <= ks <= g.max() + np.log(g.size) / rho
-    assert_near_equal(dks.sum(), 1.0, 1e-14)
+    # exp(rho (g_i - g_max)) carries the rounding of its argument, rho |g| u, plus a few roundings;
+    # the 4-term sum and the division add gamma_5
+    assert_near_equal(dks.sum(), 1.0, (rho * np.abs(g).max() + 5) * gamma(2) + gamma(5))
 
 
 def test_mass_and_cg():
@@ -102,8 +114,10 @@ def test_mass_and_cg():
     A[lay.element_slice("winglet")] = 0.004
     m, cg = beam_mass(x, lay.elements, A, AL2024.rho)
     mw, ml = AL2024.rho * 0.01 * 13.5, AL2024.rho * 0.004 * 1.5
-    assert_near_equal(m, mw + ml, 1e-12)
-    assert_near_equal(cg, (mw * np.array([0, 6.75, 0]) + ml * np.array([0, 13.5, 0.75])) / (mw + ml), 1e-12)
+    # sums of n_elements same-sign terms of a few flops each (no cancellation): gamma_(4 n) a side
+    tol = 2 * gamma(4 * lay.n_elements)
+    assert_near_equal(m, mw + ml, tol)
+    assert_near_equal(cg, (mw * np.array([0, 6.75, 0]) + ml * np.array([0, 13.5, 0.75])) / (mw + ml), tol)
 
 
 def test_cantilever_root_stress():
@@ -116,11 +130,14 @@ def test_cantilever_root_stress():
     loads = model.element_loads(model.elements_for(x, sec), u)
     # element z = -global z for a wing along y with v = +x: Vz = -P, and statics of the part beyond the
     # root, My(0) = My(L) - L Vz = +P L
-    assert_near_equal(loads[0, 0, 4], 1e3 * 3.0, 1e-9)
-    assert_near_equal(loads[0, 0, 2], -1e3, 1e-9)
+    # the root element's end loads are the statics of the part beyond it, to the round-off of its
+    # element forces (tests/tolerances.py: equilibrium_bound, N*m; forces have no lever arm)
+    dM = equilibrium_bound(model, x, sec, u, np.arange(1, lay.n_nodes), x[0])
+    assert_near_equal(loads[0, 0, 4], 1e3 * 3.0, dM / 3e3)
+    assert_near_equal(loads[0, 0, 2], -1e3, dM / 1e3)
     assert abs(loads[-1, 1, 4]) < 1e-6 * 3e3
     sig, tau = _stress(loads[0, 0], s)
-    assert_near_equal(np.abs(sig[0, 0]), np.full(4, 1e3 * 3.0 * (h / 2) / s["I2"]), 1e-9)
+    assert_near_equal(np.abs(sig[0, 0]), np.full(4, 1e3 * 3.0 * (h / 2) / s["I2"]), dM / 3e3 + FORMULA_TOL)
 
 
 def test_paper_preset_tables_1_2():
@@ -150,4 +167,4 @@ def test_pbeam_recovery_torsion_approximation():
     _, tau = point_stresses(loads, ones, ones, ones, 0 * ones, rec["rec_y"], rec["rec_z"], rec["rec_tau_T"],
                             rec["rec_tau_Vy"], rec["rec_tau_Vz"])
     r = np.hypot([0.1, -0.1], [0.05, -0.02])
-    assert_near_equal(tau[:, 0, :], 400.0 * r[None, :] / J[:, None], 1e-12)
+    assert_near_equal(tau[:, 0, :], 400.0 * r[None, :] / J[:, None], FORMULA_TOL)
