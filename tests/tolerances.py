@@ -74,3 +74,22 @@ def equilibrium_bound(model, x_struct0, section, u, nodes, origin, hinge_axis=No
     rho = ((gamma(3 * w) * growth + gamma(assembly_terms)) * (K @ au)).reshape(-1, 6)[nodes]
     arm = np.linalg.norm(np.asarray(x_struct0)[nodes] - np.asarray(origin), axis=1)
     return float(np.sum(np.linalg.norm(rho[:, 3:], axis=1) + arm * np.linalg.norm(rho[:, :3], axis=1)))
+
+
+# the horseshoe kernel: three filaments of Biot-Savart (cross products, norms, a division), about
+# 100 roundings of terms of the entry's size per AIC entry
+AIC_TERMS = 100
+
+
+def vlm_gamma_bound(result):
+    """lu_solve_bound of a vortex-lattice solve A_jj Gamma = w0 (solve_vlm's result dict): the
+    AIC's assembly round-off gamma_AIC_TERMS |A| and the LU's backward error, through |A^-1|."""
+    return lu_solve_bound(result["aic"], result["gamma"], assembly_terms=AIC_TERMS)
+
+
+def assert_within(actual, desired, bound, what=""):
+    """|actual - desired| <= bound componentwise (bound broadcast to the shape)."""
+    err = np.abs(np.asarray(actual) - np.asarray(desired))
+    bound = np.broadcast_to(bound, err.shape)
+    worst = np.unravel_index(np.argmax(err - bound), err.shape) if err.size else ()
+    assert np.all(err <= bound), f"{what} |error| {err[worst]:.3g} > bound {bound[worst]:.3g} at {worst}"

@@ -11,6 +11,7 @@ import pytest
 from aeroelastic_components.aerodynamics.lattice import solve_vlm
 from tests.aerodynamics.aero_test_meshes import wing_and_winglet, mirrored_full_span, elliptic_wing
 from aeroelastic_components.common.layout import AeroLayout, AeroSurface
+from tests.tolerances import assert_within, gamma, vlm_gamma_bound
 
 A1 = np.deg2rad(1.0)
 
@@ -23,6 +24,16 @@ def cl_alpha(layout, x, mach=0.0, **kw):
 def rect(ar, n_chord, n_span, kind="uniform"):
     lay, x, _, _ = wing_and_winglet(span=ar / 2.0, n_chord=n_chord, n_span=n_span, winglet=False, span_kind=kind)
     return lay, x
+
+
+def lift_bound(r, d_gamma, alpha_deg):
+    """Bound on |CL error| of solve_vlm's result r from |dGamma| (its circulation's bound): each box
+    force 2 q Gamma w n carries its relative dGamma and a few roundings, their sum gamma_n of the
+    terms' size."""
+    a = np.deg2rad(alpha_deg)
+    terms = np.abs(r["f_box"] @ np.array([-np.sin(a), 0.0, np.cos(a)]))
+    rel = d_gamma / np.abs(r["gamma"]) + gamma(8)
+    return (terms @ rel + gamma(terms.size) * terms.sum()) * abs(r["CL"] / r["lift"])
 
 
 def glauert_lifting_line(ar, n=200):
@@ -192,8 +203,11 @@ def test_goethert_rule_identity():
     xs[:, 0] /= beta
     r_m = solve_vlm(lay, x, 2.0, mach=m)
     r_s = solve_vlm(lay, xs, 2.0, mach=0.0)
-    np.testing.assert_allclose(r_m["gamma"], r_s["gamma"], rtol=1e-12)
-    np.testing.assert_allclose(r_m["CL"], r_s["CL"] / beta, rtol=1e-12)
+    # two systems equal in exact arithmetic: each circulation to its solve's first-order bound
+    # |A^-1|(|dA||Gamma| + ...) (tests/tolerances.py), and CL through the box-force sum
+    dg_m, dg_s = vlm_gamma_bound(r_m), vlm_gamma_bound(r_s)
+    assert_within(r_m["gamma"], r_s["gamma"], dg_m + dg_s, "Gamma")
+    assert_within(r_m["CL"], r_s["CL"] / beta, lift_bound(r_m, dg_m, 2.0) + lift_bound(r_s, dg_s, 2.0) / beta, "CL")
 
 
 def test_prandtl_glauert_high_and_low_aspect_ratio():
@@ -218,12 +232,22 @@ def test_half_model_equals_full_span(cant):
     lay_f, x_f = mirrored_full_span(lay, x)
     full = solve_vlm(lay_f, x_f, 4.0, mach=0.4, symmetric=False, s_ref=2.0)
     n = lay.n_boxes
-    np.testing.assert_allclose(full["gamma"][n:], half["gamma"], rtol=1e-10, atol=1e-14)
-    np.testing.assert_allclose(full["f_box"][n:], half["f_box"], rtol=1e-10, atol=1e-12)
+    # two systems equal in exact arithmetic: each circulation to its solve's first-order bound
+    # (tests/tolerances.py); the box forces 2 q Gamma w n carry it pointwise (+ a few roundings)
+    dg_f, dg_h = vlm_gamma_bound(full), vlm_gamma_bound(half)
+    dg = dg_f[n:] + dg_h
+    assert_within(full["gamma"][n:], half["gamma"], dg, "Gamma")
+    df = np.abs(half["f_box"]) * (dg / np.abs(half["gamma"]) + 2 * gamma(6))[:, None]
+    assert_within(full["f_box"][n:], half["f_box"], df, "f_box")
     port = full["f_box"][:n].copy()
-    np.testing.assert_allclose(np.sum(port, 0) * [1, -1, 1], np.sum(half["f_box"], 0), rtol=1e-10, atol=1e-12)
-    np.testing.assert_allclose(full["CL"], half["CL"], rtol=1e-10)
-    np.testing.assert_allclose(full["CDi"], half["CDi"], rtol=1e-10)
+    dfp = np.abs(port) * (dg_f[:n] / np.abs(full["gamma"][:n]) + gamma(6))[:, None]
+    sums = dfp.sum(0) + df.sum(0) + gamma(n) * (np.abs(port).sum(0) + np.abs(half["f_box"]).sum(0))
+    assert_within(np.sum(port, 0) * [1, -1, 1], np.sum(half["f_box"], 0), sums, "sum of f_box")
+    assert_within(full["CL"], half["CL"], lift_bound(full, dg_f, 4.0) + lift_bound(half, dg_h, 4.0), "CL")
+    # CDi is quadratic in Gamma: twice the largest relative circulation error, plus the Trefftz sum's
+    # gamma_4n (its terms are the same sign on a loaded wing, no cancellation)
+    rel = 2 * max(np.max(dg_f / np.abs(full["gamma"])), np.max(dg_h / np.abs(half["gamma"]))) + gamma(8 * n)
+    assert_within(full["CDi"], half["CDi"], rel * abs(half["CDi"]), "CDi")
 
 
 def test_winglet_at_zero_cant_equals_extended_flat_wing():
@@ -236,14 +260,24 @@ def test_winglet_at_zero_cant_equals_extended_flat_wing():
     lay_e = AeroLayout((AeroSurface("wing", 3, 9),))
     a = solve_vlm(lay, x, 3.0, mach=0.3, s_ref=2.5)
     b = solve_vlm(lay_e, ext.reshape(-1, 3), 3.0, mach=0.3, s_ref=2.5)
-    ga = np.concatenate([a["gamma"][:18].reshape(3, 6), a["gamma"][18:].reshape(3, 3)], axis=1)
-    np.testing.assert_allclose(b["gamma"].reshape(3, 9), ga, rtol=1e-10)
+    # two systems equal in exact arithmetic (the same boxes in another order): each circulation to
+    # its solve's first-order bound (tests/tolerances.py)
+    def by_station(v):
+        return np.concatenate([v[:18].reshape(3, 6), v[18:].reshape(3, 3)], axis=1)
+    dg_a, dg_b = vlm_gamma_bound(a), vlm_gamma_bound(b)
+    ga = by_station(a["gamma"])
+    dg = by_station(dg_a) + dg_b.reshape(3, 9)
+    assert_within(b["gamma"].reshape(3, 9), ga, dg, "Gamma")
     fa_w = a["f_aero"][:28].reshape(4, 7, 3)
     fa_l = a["f_aero"][28:].reshape(4, 4, 3)
     merged = np.concatenate([fa_w, fa_l[:, 1:]], axis=1)
     merged[:, 6] += fa_l[:, 0]
-    np.testing.assert_allclose(b["f_aero"].reshape(4, 10, 3), merged, rtol=1e-10, atol=1e-13)
-    np.testing.assert_allclose([b["CL"], b["CDi"]], [a["CL"], a["CDi"]], rtol=1e-10)
+    # nodal forces: each a sum of <= 4 boxes' 2 q Gamma w n weights, carrying the largest relative
+    # circulation error among them (bounded by the largest overall) plus a few roundings
+    rel = np.max(dg / np.abs(ga)) + gamma(12)
+    assert_within(b["f_aero"].reshape(4, 10, 3), merged, 2 * rel * np.abs(merged), "f_aero")
+    assert_within(b["CL"], a["CL"], lift_bound(a, dg_a, 3.0) + lift_bound(b, dg_b, 3.0), "CL")
+    assert_within(b["CDi"], a["CDi"], (2 * 2 * np.max(dg / np.abs(ga)) + gamma(8 * 27)) * abs(a["CDi"]), "CDi")
 
 
 def test_forces_scale_with_q_and_normal_force_with_sin_alpha():
@@ -252,18 +286,31 @@ def test_forces_scale_with_q_and_normal_force_with_sin_alpha():
     lay, x, _, _ = wing_and_winglet(span=3.0, c_tip=0.6, sweep_le_deg=20.0, n_chord=3, n_span=8, winglet=False)
     r1 = solve_vlm(lay, x, 4.0, q=1.0)
     r2 = solve_vlm(lay, x, 4.0, q=2500.0)
-    np.testing.assert_allclose(r2["f_aero"], 2500.0 * r1["f_aero"], rtol=1e-13, atol=1e-13)
-    k = [solve_vlm(lay, x, a)["CL"] / (np.sin(np.deg2rad(a)) * np.cos(np.deg2rad(a))) for a in (1.0, 4.0, 8.0)]
-    np.testing.assert_allclose(k, k[0], rtol=1e-12)
-    g = [solve_vlm(lay, x, a)["gamma"] / np.sin(np.deg2rad(a)) for a in (1.0, 8.0)]
-    np.testing.assert_allclose(g[1], g[0], rtol=1e-12)
+    # the same Gamma; q multiplies G Gamma once on each side: one rounding a side, 2 u
+    np.testing.assert_allclose(r2["f_aero"], 2500.0 * r1["f_aero"], rtol=2 * gamma(1), atol=0)
+    # Gamma(alpha) = sin(alpha) Gamma(90 deg) in exact arithmetic; each solve to its first-order bound
+    # (tests/tolerances.py), CL through the box-force sum
+    rs = {a: solve_vlm(lay, x, a) for a in (1.0, 4.0, 8.0)}
+    sc = {a: np.sin(np.deg2rad(a)) * np.cos(np.deg2rad(a)) for a in rs}
+    k = {a: rs[a]["CL"] / sc[a] for a in rs}
+    dk = {a: lift_bound(rs[a], vlm_gamma_bound(rs[a]), a) / sc[a] + gamma(4) * abs(k[a]) for a in rs}
+    for a in (4.0, 8.0):
+        assert_within(k[a], k[1.0], dk[a] + dk[1.0], f"CL / (sin cos) at {a} deg")
+    sn = {a: np.sin(np.deg2rad(a)) for a in (1.0, 8.0)}
+    assert_within(rs[8.0]["gamma"] / sn[8.0], rs[1.0]["gamma"] / sn[1.0],
+                  vlm_gamma_bound(rs[8.0]) / sn[8.0] + vlm_gamma_bound(rs[1.0]) / sn[1.0]
+                  + gamma(2) * np.abs(rs[1.0]["gamma"] / sn[1.0]), "Gamma / sin(alpha)")
 
 
 def test_vertical_winglet_on_flat_wing_at_zero_alpha_gives_no_lift():
     """Flat wing + 90 deg winglet at alpha 0: no normalwash anywhere, so no lift and no winglet force."""
     lay, x, _, _ = wing_and_winglet(span=3.0, n_chord=3, n_span=6, nw_span=3, cant_deg=90.0)
     r = solve_vlm(lay, x, 0.0, mach=0.4)
-    assert np.abs(r["f_box"]).max() < 1e-14 and abs(r["lift"]) < 1e-14
+    # w0 = -n_x is zero up to the round-off of the normals (unit vectors from cross products of O(1)
+    # diagonals: gamma_10); Gamma <= |A^-1| |w0|, f = 2 q Gamma w n
+    g_max = np.abs(np.linalg.inv(r["aic"])).sum(1).max() * gamma(10)
+    f_max = 2.0 * r["geom"].width.max() * g_max
+    assert np.abs(r["f_box"]).max() <= f_max and abs(r["lift"]) <= r["f_box"].shape[0] * f_max
 
 
 def test_nodal_forces_preserve_box_force_and_moment():
@@ -273,8 +320,14 @@ def test_nodal_forces_preserve_box_force_and_moment():
     r = solve_vlm(lay, x, 5.0, q=1000.0)
     ref = np.array([0.7, -0.3, 0.2])
     fb, fp = r["f_box"], r["geom"].force
-    np.testing.assert_allclose(r["f_aero"].sum(0), fb.sum(0), rtol=1e-13)
-    np.testing.assert_allclose(np.cross(x - ref, r["f_aero"]).sum(0), np.cross(fp - ref, fb).sum(0), rtol=1e-12)
+    # the corner weights sum to 1 exactly and the force points are their bilinear images: equal in
+    # exact arithmetic; the sums of n terms carry gamma_n of their terms' size (plus the few roundings
+    # of each term and of the force point)
+    n = fb.shape[0]
+    assert_within(r["f_aero"].sum(0), fb.sum(0), gamma(4 * n + 8) * 2 * np.abs(fb).sum(0), "force")
+    arm = np.linalg.norm(fp - ref, axis=1).max() + np.linalg.norm(x - ref, axis=1).max()
+    assert_within(np.cross(x - ref, r["f_aero"]).sum(0), np.cross(fp - ref, fb).sum(0),
+                  gamma(4 * n + 16) * 2 * arm * np.linalg.norm(fb, axis=1).sum(), "moment")
 
 
 def test_trefftz_drag_of_prescribed_elliptic_circulation():
