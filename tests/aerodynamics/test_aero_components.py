@@ -8,6 +8,7 @@ from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 from aeroelastic_components.aerodynamics import VortexLatticeAnalysis, linear_operators, validate_aero_mesh
 from aeroelastic_components.common.layout import AeroLayout, AeroSurface
 from tests.aerodynamics.aero_test_meshes import wing_and_winglet
+from tests.tolerances import AIC_TERMS, assert_within, gamma, lu_solve_bound, vlm_gamma_bound
 
 
 def small_mesh(cant=45.0):
@@ -55,6 +56,9 @@ def test_check_partials_complex_step(coupling):
             err = np.linalg.norm(jan - v["J_fd"]) / max(np.linalg.norm(v["J_fd"]), 1e-6)
             worst = max(worst, err)
     assert worst <= 1e-6, worst
+    # complex step has no subtractive cancellation (exact to ~u |J|); the analytic partials solve with
+    # the AIC (cond ~1e2-1e3 on this mesh) and sum kernel derivatives: round-off ~ u cond |J| ~ 1e-13
+    # |J|; rtol 1e-7 / atol 1e-9 (N per unit input) are far above that and far below a wrong term
     assert_check_partials(data, atol=1e-9, rtol=1e-7)
 
 
@@ -68,7 +72,11 @@ def test_linear_formulation_matches_kernel_operators_and_is_linear_in_u():
     lu = scipy.linalg.lu_factor(ops["A_jj"])
     gam = scipy.linalg.lu_solve(lu, ops["w0"] + ops["D_jk"] @ u.ravel())
     f_ref = (5000.0 * ops["G_kg"] @ gam).reshape(-1, 3)
-    assert_near_equal(p.get_val("f_aero"), f_ref, 1e-10)
+    # two solves of A Gamma = w (the group's and this one): each to the first-order bound
+    # |A^-1|(|dA||Gamma|) (tests/tolerances.py), through q |G|
+    d_gam = 2 * lu_solve_bound(ops["A_jj"], gam, assembly_terms=AIC_TERMS)
+    df = (5000.0 * abs(ops["G_kg"]) @ (d_gam + gamma(8) * np.abs(gam))).reshape(-1, 3)
+    assert_within(p.get_val("f_aero"), f_ref, df, "f_aero")
     f1 = p.get_val("f_aero").copy()
     p.set_val("u_aero", 2.0 * u)
     p.run_model()
@@ -76,7 +84,13 @@ def test_linear_formulation_matches_kernel_operators_and_is_linear_in_u():
     p.set_val("u_aero", 0.0 * u)
     p.run_model()
     f0 = p.get_val("f_aero").copy()
-    np.testing.assert_allclose(f2 - f0, 2.0 * (f1 - f0), rtol=1e-10, atol=1e-9)
+    # three solves with the same factors: linear in the right-hand side up to each solve's backward
+    # error (no assembly error: one A), through q |G|; the differences add the three bounds 1 : 2 : 3
+    def solve_bound(f):
+        g = scipy.linalg.lu_solve(lu, ops["w0"] + ops["D_jk"] @ (f * u).ravel())
+        return 5000.0 * abs(ops["G_kg"]) @ (lu_solve_bound(ops["A_jj"], g, assembly_terms=0) + gamma(8) * np.abs(g))
+    df = (solve_bound(2.0) + 2 * solve_bound(1.0) + 3 * solve_bound(0.0)).reshape(-1, 3)
+    assert_within(f2 - f0, 2.0 * (f1 - f0), df, "f(2u) - f(0) vs 2 (f(u) - f(0))")
     assert p.model.aero.solver.n_factorizations == 1
 
 
@@ -115,7 +129,9 @@ def test_hinge_moment_sign_and_value():
     h = p.get_val("hinge_point")
     manual = np.sum(np.cross(x[lay.point_slice("winglet")] - h, f), axis=0)[0]
     assert hm > 0.0
-    assert_near_equal(hm, manual, 1e-12)
+    # the same f_aero, the moment summed in another order: gamma_(n+4) of the terms' size
+    arm = np.linalg.norm(x[lay.point_slice("winglet")] - h, axis=1)
+    assert_near_equal(hm, manual, gamma(len(f) + 4) * np.sum(arm * np.linalg.norm(f, axis=1)) / abs(manual))
 
 
 def test_default_reference_area_and_chord():
@@ -123,7 +139,8 @@ def test_default_reference_area_and_chord():
     2/3 c_r (1 + l + l^2) / (1 + l) (strip sum, 8 strips: within 0.1 %)."""
     p, _, _ = make_problem("linear")
     p.run_model()
-    assert_near_equal(p.get_val("s_ref_default")[0], 2.0 * 1.6 / 2 * np.cos(np.deg2rad(5.0)), 1e-12)
+    # strip areas summed to b (c_r + c_t) / 2 cos: 8 strips of a few flops, same sign: gamma_40
+    assert_near_equal(p.get_val("s_ref_default")[0], 2.0 * 1.6 / 2 * np.cos(np.deg2rad(5.0)), gamma(40))
     lam = 0.6
     assert_near_equal(p.get_val("c_ref_default")[0], 2.0 / 3.0 * (1 + lam + lam ** 2) / (1 + lam), 1e-3)
 
@@ -214,7 +231,12 @@ def test_span_loading_integrates_to_the_normal_force():
                             zip(lay.surfaces, np.cumsum([0] + [s.n_span for s in lay.surfaces[:-1]]))])
     wbar = np.bincount(strip, weights=g.width) / np.bincount(strip)
     total = np.sum(p.get_val("span_loading") * wbar) * 5000.0
-    assert_near_equal(total, np.sum(r["f_box"] * g.normal), 1e-12)
+    # two solves (the group's, solve_vlm's), each box's normal force carrying its relative circulation
+    # bound (tests/tolerances.py), and sums of n terms of their size (gamma_n)
+    fn = np.abs(np.sum(r["f_box"] * g.normal, axis=1))
+    rel = 2 * vlm_gamma_bound(r) / np.abs(r["gamma"]) + gamma(8)
+    assert_near_equal(total, np.sum(r["f_box"] * g.normal),
+                      (fn @ rel + 2 * gamma(fn.size) * fn.sum()) / abs(fn.sum()))
 
 
 def test_box_pressure_times_area_is_the_box_normal_force():
@@ -224,7 +246,10 @@ def test_box_pressure_times_area_is_the_box_normal_force():
     p.run_model()
     r = solve_vlm(lay, x, 4.0, mach=0.4, q=5000.0)
     g = r["geom"]
-    assert_near_equal(5000.0 * g.area * p.get_val("delta_cp"), np.sum(r["f_box"] * g.normal, axis=1), 1e-12)
+    # two solves, each box to its relative circulation bound (tests/tolerances.py), a few roundings more
+    fn = np.sum(r["f_box"] * g.normal, axis=1)
+    assert_within(5000.0 * g.area * p.get_val("delta_cp"), fn,
+                  np.abs(fn) * (2 * vlm_gamma_bound(r) / np.abs(r["gamma"]) + gamma(12)), "q A dCp")
 
 
 def test_solver_without_geometry_partials_keeps_mach_and_state_partials():
@@ -243,6 +268,9 @@ def test_solver_without_geometry_partials_keeps_mach_and_state_partials():
                                             and np.any(v["J_fwd"])}
     for key in (("circulation", "mach"), ("circulation", "circulation"), ("circulation", "w")):
         v = data["s"][key]
+        # the solver's partials are the AIC entries and their Mach derivative (no solve): ~AIC_TERMS
+        # roundings each, complex step exact to u: 1e-9 is far above gamma_AIC_TERMS ~ 1e-14 and
+        # far below a wrong entry; kept
         assert np.linalg.norm(v["J_fwd"] - v["J_fd"]) <= 1e-9 * np.linalg.norm(v["J_fd"]), key
 
 
@@ -258,5 +286,5 @@ def test_pitching_moment_about_leading_edge_is_quarter_chord_lift():
     p.set_val("alpha", 3.0)
     p.set_val("q", 1000.0)
     p.run_model()
-    assert_near_equal(p.get_val("c_ref_default")[0], 1.0, 1e-12)
+    assert_near_equal(p.get_val("c_ref_default")[0], 1.0, gamma(40 * 4))   # 40 equal strips: gamma_4n
     assert_near_equal(p.get_val("CM")[0] / p.get_val("CL")[0], -0.25, 0.01)

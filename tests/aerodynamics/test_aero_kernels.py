@@ -8,6 +8,7 @@ from aeroelastic_components.aerodynamics.reference_kernels import aic_matrix_ref
 from aeroelastic_components.aerodynamics.box_geometry import box_corner_indices, box_geometry
 from aeroelastic_components.aerodynamics.lattice import influence_matrix
 from tests.aerodynamics.aero_test_meshes import wing_and_winglet
+from tests.tolerances import AIC_TERMS, assert_within, gamma
 
 EX = np.array([1.0, 0.0, 0.0])
 
@@ -19,8 +20,8 @@ def _biot_savart(p, x0, d, length):
         def f(s):
             r = p - (x0 + s * d)
             return np.cross(d, r)[comp] / np.linalg.norm(r) ** 3 / (4 * np.pi)
-        out.append(quad(f, 0.0, length, limit=400, epsabs=1e-13, epsrel=1e-12)[0])
-    return np.array(out)
+        out.append(quad(f, 0.0, length, limit=400, epsabs=1e-13, epsrel=1e-12)[:2])
+    return np.array(out).T                  # (value (3,), quad's error estimate (3,))
 
 
 @pytest.mark.parametrize("p", [(0.3, 0.2, 0.1), (-1.0, 0.5, -0.3), (2.0, -0.7, 0.4)])
@@ -28,8 +29,11 @@ def test_horseshoe_matches_quadrature(p):
     """Horseshoe +inf -> a -> b -> +inf == quadrature of the three filaments, to 1e-9."""
     p = np.array(p)
     a, b = np.array([0.0, 0.0, 0.0]), np.array([0.1, 1.0, 0.05])
-    ref = (-_biot_savart(p, a, EX, np.inf) + _biot_savart(p, a, b - a, 1.0) + _biot_savart(p, b, EX, np.inf))
-    np.testing.assert_allclose(vk.horseshoe_velocity(*p, *a, *b), ref, rtol=1e-9, atol=1e-12)
+    legs = [_biot_savart(p, a, EX, np.inf), _biot_savart(p, a, b - a, 1.0), _biot_savart(p, b, EX, np.inf)]
+    ref = -legs[0][0] + legs[1][0] + legs[2][0]
+    # quadrature: its own error estimates; the kernel: gamma_AIC_TERMS of the three filaments' size
+    bound = sum(err for _, err in legs) + gamma(AIC_TERMS) * sum(np.abs(v) for v, _ in legs)
+    assert_within(vk.horseshoe_velocity(*p, *a, *b), ref, bound, "horseshoe velocity")
 
 
 def test_vortex_core_gives_zero_not_nan():
@@ -56,7 +60,10 @@ def test_compiled_aic_equals_numpy_reference(symmetric):
     g = box_geometry(x, box_corner_indices(lay))
     a_numba = influence_matrix(g, 0.4, symmetric)
     a_ref = aic_matrix_reference(g.control, g.normal, g.a, g.b, 0.4, symmetric)
-    np.testing.assert_allclose(a_numba, a_ref, rtol=1e-13, atol=1e-13 * np.abs(a_ref).max())
+    # one formula in two summation orders: gamma_AIC_TERMS a side of the filaments' size, which the
+    # largest entry (a box's own horseshoe) bounds
+    tol = 2 * gamma(AIC_TERMS)
+    np.testing.assert_allclose(a_numba, a_ref, rtol=tol, atol=tol * np.abs(a_ref).max())
 
 
 def test_trefftz_gradient_kernel_velocities_equal_the_normalwash_kernels():
@@ -71,5 +78,8 @@ def test_trefftz_gradient_kernel_velocities_equal_the_normalwash_kernels():
     vw = vk.trefftz_drag_gradients(py, pz, my, mz, vy, vz, vg, pg)[3]
     ref = _trefftz_normalwash_reference(py, pz, vy, vz, vg)
     scale = np.abs(ref).max()
-    np.testing.assert_allclose(vw, vk.trefftz_normalwash(py, pz, vy, vz, vg), rtol=0, atol=1e-13 * scale)
-    np.testing.assert_allclose(vw, ref, rtol=0, atol=1e-13 * scale)
+    # sums over the 40 vortices of ~20 roundings each, in different orders: gamma_800 of the largest
+    # term (~ the largest velocity; the points on a vortex get exact zeros from it)
+    tol = gamma(40 * 20) * scale
+    np.testing.assert_allclose(vw, vk.trefftz_normalwash(py, pz, vy, vz, vg), rtol=0, atol=tol)
+    np.testing.assert_allclose(vw, ref, rtol=0, atol=tol)
