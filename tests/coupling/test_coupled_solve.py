@@ -37,7 +37,11 @@ def test_newton_and_nlbgs_agree(coupling, transfer):
     for nl in ("nlbgs", "nlbgs_aitken"):
         other = _run(small_definition(cant=45.0, coupling=coupling, transfer=transfer, nonlinear_solver=nl))
         for key in OUTPUTS:
-            assert_near_equal(other.get_val(f"p.{key}"), ref.get_val(f"p.{key}"), 1e-8)
+            # not round-off: each solver stops at a relative load imbalance atol = 1e-7
+            # (CouplingOptions), an output error <= atol (q S / L) / (1 - q / q_div) ~ 1e-7 * 2 * 2,
+            # twice that for CDi (quadratic), for either solver: 2e-6 (a lagged or missing coupling
+            # term is >= 1e-4); the former 1e-8 held only because Newton overshoots its tolerance
+            assert_near_equal(other.get_val(f"p.{key}"), ref.get_val(f"p.{key}"), 2e-6)
 
 
 def test_small_q_gives_the_rigid_answer():
@@ -72,7 +76,11 @@ def test_hinge_moment_structure_equals_aerodynamics(cant):
     # the locked hinge carries the moment of the winglet's air loads about the fold line
     # (linear statics: loads at the jig points); both computed independently
     prob = _run(small_definition(cant=cant))
-    assert_near_equal(prob.get_val("p.hinge_moment_structural"), prob.get_val("p.hinge_moment"), 1e-9)
+    # linear coupling: one Newton step solves to round-off, so the moments differ by the outboard
+    # part's equilibrium round-off, (gamma_3w g + gamma_64) |K_e||u| with lever arms
+    # (tests/tolerances.py equilibrium_bound on this model: 2.5e-9, 4.9e-8, 6.5e-8, 1.6e-7 of M_h at
+    # cant 0, 45, 90, 120)
+    assert_near_equal(prob.get_val("p.hinge_moment_structural"), prob.get_val("p.hinge_moment"), 2e-7)
 
 
 def test_hinge_spring_rotation_is_moment_over_stiffness():
@@ -82,7 +90,10 @@ def test_hinge_spring_rotation_is_moment_over_stiffness():
     a, b = d.beam_layout.hinge
     u = prob.get_val("p.u_struct").reshape(-1, 6)
     fold = np.dot(u[b, 3:] - u[a, 3:], d.hinge_axis)
-    assert_near_equal(fold, prob.get_val("p.hinge_moment_structural")[0] / k_h, 1e-9)
+    # fold is a difference of two rotations, each to the beam solve's first-order bound
+    # |K^-1||dK||u| (tests/tolerances.py lu_solve_bound on this model: 7.1e-7 of the fold; the
+    # linear coupling solves to round-off); M_h's own equilibrium round-off is far below
+    assert_near_equal(fold, prob.get_val("p.hinge_moment_structural")[0] / k_h, 1e-6)
     locked = _run(small_definition(cant=30.0))
     assert prob.get_val("p.max_translation")[0] > locked.get_val("p.max_translation")[0]
 
@@ -103,11 +114,15 @@ def test_trim_hits_the_target_lift(coupling):
     prob = build_problem(small_definition(cant=30.0, coupling=coupling),
                          [FlightPoint("p", 3.0, 0.4, q=11348.4, lift_target=target)], geometry_partials=False)
     prob.run_model()
-    assert_near_equal(prob.get_val("p.lift"), target, 1e-8)
+    # the balance residual is the relative lift error and TrimNewton stops below atol = 1e-9
+    assert_near_equal(prob.get_val("p.lift"), target, 1e-9)
     # the trimmed alpha reproduces the target in a plain (untrimmed) run
     alpha = prob.get_val("p.alpha", units="deg")[0]
     check = _run(small_definition(cant=30.0, coupling=coupling), FlightPoint("p", alpha, 0.4, q=11348.4))
-    assert_near_equal(check.get_val("p.lift"), target, 1e-8)
+    # the plain run's Newton stops at a relative load imbalance atol = 1e-7: lift error <= 1e-7
+    # (q S / L) / (1 - q / q_div) with q S / L = 11348 * 29.4 / 150e3 = 2.2 and an amplification
+    # ~2 (8e-9 measured: Newton overshoots), + the trim's 1e-9
+    assert_near_equal(check.get_val("p.lift"), target, 5e-7)
 
 
 def test_multipoint_equals_single_points():
@@ -121,6 +136,8 @@ def test_multipoint_equals_single_points():
         single = build_problem(d, [replace_name(pt, "p")], geometry_partials=False)
         single.run_model()
         for key in OUTPUTS:
+            # exact by construction: each point's group runs the same kernels and Newton iterates on
+            # the same inputs (bit-identical today); 1e-12 only allows a reordered sum on the way
             assert_near_equal(multi.get_val(f"{pt.name}.{key}"), single.get_val(f"p.{key}"), 1e-12)
 
 
