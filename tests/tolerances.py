@@ -93,3 +93,30 @@ def assert_within(actual, desired, bound, what=""):
     bound = np.broadcast_to(bound, err.shape)
     worst = np.unravel_index(np.argmax(err - bound), err.shape) if err.size else ()
     assert np.all(err <= bound), f"{what} |error| {err[worst]:.3g} > bound {bound[worst]:.3g} at {worst}"
+
+
+def eigenvalue_rtol(M, lam, cond_factors=1.0):
+    """First-order relative error bound of the eigenvalue ``lam`` of the dense (m, m) matrix M
+    computed by a backward-stable eigensolver (QR/QZ, ARPACK to its tolerance below it):
+    gamma_m ||M||_2 kappa(lam) / |lam|, kappa = ||x|| ||y|| / |y^H x| from the left and right
+    eigenvectors (Wilkinson's condition number; Higham Sec. 7.9). ``cond_factors`` multiplies the
+    backward error when M itself carries a solve's error (e.g. cond(K) for M = C K^-1 B)."""
+    import scipy.linalg as sla
+    w, vl, vr = sla.eig(M, left=True, right=True)
+    k = int(np.argmin(np.abs(w - lam)))
+    x, y = vr[:, k], vl[:, k]
+    kappa = np.linalg.norm(x) * np.linalg.norm(y) / abs(np.vdot(y, x))
+    return float(gamma(M.shape[0]) * cond_factors * np.linalg.norm(M, 2) * kappa / abs(lam))
+
+
+def pencil_eigenvalue_rtol(A, B, q):
+    """First-order relative error bound of the finite eigenvalue ``q`` of the pencil A x = q B x
+    computed by QZ (backward error gamma_n in ||A|| and ||B||): gamma_n (||A|| + |q| ||B||)
+    ||x|| ||y|| / (|q| |y^H B x|) (Higham and Higham, SIAM J. Matrix Anal. Appl. 20, 1998)."""
+    import scipy.linalg as sla
+    w, vl, vr = sla.eig(A, B, left=True, right=True, homogeneous_eigvals=False)
+    k = int(np.nanargmin(np.abs(np.where(np.isfinite(w), w, np.inf) - q)))
+    x, y = vr[:, k], vl[:, k]
+    na, nb = np.linalg.norm(A, 2), np.linalg.norm(B, 2)
+    return float(gamma(A.shape[0]) * (na + abs(q) * nb) * np.linalg.norm(x) * np.linalg.norm(y)
+                 / (abs(q) * abs(np.vdot(y, B @ x))))

@@ -4,6 +4,7 @@ import scipy.linalg as sla
 from openmdao.utils.assert_utils import assert_near_equal
 
 from aeroelastic_components.stability.divergence import divergence_dynamic_pressure
+from tests.tolerances import eigenvalue_rtol, pencil_eigenvalue_rtol
 
 
 def _problem(seed, n=60, m=12):
@@ -32,8 +33,15 @@ def test_dense_and_arpack_match_generalised_eigenproblem():
         q_dense, _ = divergence_dynamic_pressure(apply, 12)
         q_arpack, _ = divergence_dynamic_pressure(apply, 12, n_modes=8, dense_below=0)
         assert np.isfinite(q_ref)
-        assert_near_equal(q_dense, q_ref, 1e-9)
-        assert_near_equal(q_arpack, q_ref, 1e-8)
+        # q = 1 / lambda of M = C K^-1 B (m = 12): the eigenvalue's first-order bound
+        # gamma_m ||M|| kappa / |lambda| with M's own error from the solve (1 + cond(K)), plus the
+        # reference's: QZ on the n = 60 pencil (K, B C), its own condition number (tests/tolerances.py)
+        M = C @ np.linalg.solve(K, B)
+        tol = (1 + np.linalg.cond(K)) * eigenvalue_rtol(M, 1.0 / q_ref) + pencil_eigenvalue_rtol(K, B @ C, q_ref)
+        assert_near_equal(q_dense, q_ref, tol)
+        # ARPACK converges to its own tolerance tol = eps (scipy's default 0: machine precision)
+        # on the Ritz residual: the same bound
+        assert_near_equal(q_arpack, q_ref, tol)
 
 
 def test_no_positive_eigenvalue_means_no_divergence():
