@@ -9,6 +9,7 @@ from aeroelastic_components.stability.static_aeroelastic import (StaticAeroelast
                                                        lift_slope_ratio)
 from aeroelastic_components.coupling.static_model import FlightPoint, build_problem
 from tests.stability.static_aeroelastic_models import small_atr, straight_wing
+from tests.tolerances import eigenvalue_rtol, pencil_eigenvalue_rtol
 
 MACH = 0.4
 
@@ -28,7 +29,11 @@ def test_reduced_eigenproblem_equals_full_generalised_one(atr_ops):
     real_pos = q[(q.real > 0) & (np.abs(q.imag) <= 1e-8 * np.abs(q))].real
     res = ops.divergence()
     assert res.method == "dense"
-    assert_near_equal(res.q_div, real_pos.min(), 1e-9)
+    # the reference QZ on the 192-dof pencil (K_sys, Q) dominates: its first-order bound from the
+    # pencil's eigenvalue condition number (tests/tolerances.py, ~2e-6 here; the reduced 64 x 64
+    # problem's own is ~4e-14); twice it for the reduced path's share
+    q_ref = real_pos.min()
+    assert_near_equal(res.q_div, q_ref, 2 * pencil_eigenvalue_rtol(ops.K_sys.toarray(), Q, q_ref))
     assert "divergence at q = " in res.text
 
 
@@ -37,8 +42,15 @@ def test_arpack_and_dense_paths_agree():
     dense = divergence_pressure(d, mach=MACH, dense_below=10_000)
     arpack = divergence_pressure(d, mach=MACH, dense_below=0, n_modes=6)
     assert (dense.method, arpack.method) == ("dense", "arpack")
-    assert_near_equal(arpack.q_div, dense.q_div, 1e-9)
-    assert_near_equal(arpack.eigenvalues[:4].real, dense.eigenvalues[:4].real, 1e-8)
+    # both are eigenvalues of the reduced M = A^-1 DG K^-1 B (64 x 64), M applied in two ways (an
+    # explicit matrix, ARPACK's products): each to the eigenvalue's first-order bound gamma_m ||M||
+    # kappa / |lambda| (tests/tolerances.py), the operator's A^-1 adding cond(A_jj)
+    ops = StaticAeroelasticOperators(d, mach=MACH, alpha_deg=0.0)
+    M = np.linalg.solve(ops.A_jj, ops.DG.toarray() @ np.linalg.solve(ops.K_sys.toarray(), ops.B.toarray()))
+    amp = 2 * (1 + np.linalg.cond(ops.A_jj))
+    assert_near_equal(arpack.q_div, dense.q_div, amp * eigenvalue_rtol(M, 1.0 / dense.q_div))
+    lams = dense.eigenvalues[:4]
+    assert_near_equal(arpack.eigenvalues[:4].real, lams.real, amp * max(eigenvalue_rtol(M, lam) for lam in lams))
     assert_near_equal(arpack.mode_shape, dense.mode_shape, 1e-6)
     # the mode: the wing twists nose-up and bends up together (EA aft of the AC), normalised to +1
     assert np.max(arpack.mode_shape) == 1.0
