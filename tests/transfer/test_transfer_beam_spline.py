@@ -62,13 +62,15 @@ def test_cubic_bending_and_linear_twist_reproduced_between_grid_points(mesh):
         inside = (s >= s_nodes[0]) & (s <= s_nodes[-1])
         exact = (cubic(s)[0] - c * twist(s))[:, None] * n
         got = u_spline[al.point_slice(name)]
-        # Hermite cubic through deflections and slopes = the cubic itself: round-off only
+        # Hermite cubic through deflections and slopes = the cubic itself: round-off only, ~20 flops
+        # of the spline's solve (cond ~1e2) and the evaluation on |u| <= 1 m: ~ 1e2 gamma_20 m = 4e-13
+        # would be the worst case; 1e-13 m (measured ~1e-16) kept
         assert np.max(np.abs(got[inside] - exact[inside])) < 1e-15 * 100
         # beyond the end nodes the unloaded infinite beam is straight: w_end + w'_end (s - s_end)
         for end, mask in ((0, s < s_nodes[0]), (-1, s > s_nodes[-1])):
             w_end, dw_end = cubic(s_nodes[end])
             straight = (w_end + dw_end * (s - s_nodes[end]) - c * twist(s_nodes[end]))[:, None] * n
-            assert np.max(np.abs(got[mask] - straight[mask]), initial=0.0) < 1e-15 * 100
+            assert np.max(np.abs(got[mask] - straight[mask]), initial=0.0) < 1e-15 * 100   # as above
         checked += inside.sum()
         # the rigid link interpolates linearly: it must NOT reproduce the cubic (the test can fail)
         assert np.max(np.abs(u_link[al.point_slice(name)][inside] - exact[inside])) > 1e-6
@@ -87,6 +89,8 @@ def test_slopes_not_attached_is_the_natural_cubic_spline(mesh):
         ref = np.where(s < lo, spline(lo) + spline(lo, 1) * (s - lo),
                        np.where(s > hi, spline(hi) + spline(hi, 1) * (s - hi), spline(np.clip(s, lo, hi))))
         w = got[al.point_slice(name)] @ n
+        # two solves of the three-moment system (this spline's, scipy's): u cond each, cond of the
+        # tridiagonal system <= 3 (diagonally dominant): round-off ~1e-15 of max|w|; 1e-12 kept
         assert np.max(np.abs(w - ref)) < 1e-12 * np.max(np.abs(ref))
         assert np.max(np.abs(w - cubic(s)[0])) > 1e-8   # a natural spline is not the cubic
 
@@ -150,5 +154,8 @@ def test_uniform_pressure_resultant_and_root_moment():
                 moment = np.cross(xa[pts] - root, f_aero[pts]).sum(0)
                 f_nodes = fs[nodes, :3].sum(0)
                 m_nodes = (np.cross(xs[nodes] - root, fs[nodes, :3]) + fs[nodes, 3:]).sum(0)
+                # G^T preserves force and moment exactly in exact arithmetic; the spline's solve
+                # (u cond, cond up to ~1e5 with DZ = 0.2) and sums of ~n terms of the loads' size
+                # (random pressures: cancellation by up to sqrt(n) ~ 10): <= 1e5 * 10 * u ~ 1e-10
                 assert np.max(np.abs(f_nodes - force)) <= 1e-10 * np.linalg.norm(force)
                 assert np.max(np.abs(m_nodes - moment)) <= 1e-10 * np.linalg.norm(moment)

@@ -42,6 +42,9 @@ CASES = [("rigid_link", BeamSplineOptions()), ("beam_spline", BeamSplineOptions(
 def test_partials_complex_step(method, options, with_reference):
     prob = build(method, options, with_reference, n_el_wing=7, aero_inset=0.013)
     data = prob.check_partials(method="cs", out_stream=None)
+    # complex step of the whole component: no cancellation, both sides exact to ~u cond(spline) |J|
+    # (the spline's small banded solve, cond ~1e2-1e3): ~1e-13 |J|, |J| = O(1); 1e-10 (measured use
+    # 2.7e-3 of it) is far below a wrong entry
     assert_check_partials(data, atol=1e-10, rtol=1e-10)
 
 
@@ -112,7 +115,7 @@ def test_points_on_beam_nodes_follow_one_branch(method):
     must take the same branch; along a rigid rotation of the winglet about the fold line (a cant
     change), where G is smooth, both equal central differences."""
     from aeroelastic_components.transfer import TransferDerivatives, transfer_matrix
-    from transfer_meshes import _rot_x
+    from tests.transfer.transfer_meshes import _rot_x
 
     def model(cant):
         return make_wing_winglet(cant, n_chord=5, n_span_wing=8, n_span_winglet=4, n_el_wing=4,
@@ -127,6 +130,9 @@ def test_points_on_beam_nodes_follow_one_branch(method):
     da, ds = rng.standard_normal(xa.shape), rng.standard_normal(xs.shape)
     h = 1e-30
     ref = (transfer_matrix(xa + 1j * h * da, xs + 1j * h * ds, al, bl, method) @ u).imag / h
+    # complex step h = 1e-30: no cancellation, exact to ~u; the analytic products sum ~100 terms of
+    # the result's size (the spline's solve, cond ~1e2-1e3 on these elements, adds its factor):
+    # <= 1e3 gamma_100 ~ 1e-11 of max|ref| would be the worst case; measured ~1e-15, 1e-12 kept
     assert np.max(np.abs(ja @ da.ravel() + js @ ds.ravel() - ref)) < 1e-12 * np.max(np.abs(ref))
     # cant direction: d x / d cant of the winglet (rotation about the fold line), central differences
     wl, seg = al.point_slice("winglet"), bl.segment("winglet").nodes
@@ -169,4 +175,6 @@ def test_compiled_complex_step_builds_equal_the_per_build_path(method, options):
         a = sp.coo_matrix((vals[got], (rows[got], cols[got])), shape=shape).toarray()
         b = sp.coo_matrix((ref.data, (ref.row, ref.col)), shape=shape).toarray()
         assert np.abs(b).max() > 0
+        # the same arithmetic in another order: gamma_k of the terms, k ~ 30 flops per entry of the
+        # entry's size: 1e-14 ~ gamma_90 of the largest entry
         assert np.abs(a - b).max() <= 1e-14 * np.abs(b).max()

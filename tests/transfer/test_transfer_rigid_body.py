@@ -26,5 +26,7 @@ def test_rigid_body_motion(cant, method):
         for t, r in cases:
             u_aero = (g @ rigid_body_displacement(xs, t, r)).reshape(-1, 3)
             exact = t + np.cross(r, xa)
-            # exact up to round-off: |u| ~ 0.3 m -> 1e-14 m
+            # exact up to round-off: a rigid motion's spline solve and evaluation, <= ~50 roundings
+            # of |u| ~ 0.3 m terms: 50 u |u| ~ 2e-15 m; the bound 1e-13 m max(1, |u|) allows the
+            # solve's cond ~1e2
             assert np.max(np.abs(u_aero - exact)) < 1e-14 * max(1.0, np.max(np.abs(exact))) * 10

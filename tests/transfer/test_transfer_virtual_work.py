@@ -31,7 +31,8 @@ def test_virtual_work_components(method, options):
         prob.run_model()
         work_aero = np.sum(prob.get_val("u_aero") * f)       # delta u_k^T F_k
         work_struct = u @ prob.get_val("f_struct")            # delta u_g^T F_g
-        # both sums are O(30) with random O(1) terms: machine precision is ~1e-14 relative
+        # both sums are O(30) with random O(1) terms: gamma_n of the n ~ 1e3 terms' size, ~1e-13 of
+        # the result's size (sum |terms| / |sum| <= ~30 for random terms)
         assert abs(work_aero - work_struct) <= 1e-13 * max(1.0, abs(work_aero))
         # the coordinates did not change: G is not rebuilt, and both components share it
         assert prob.model.disp._cache is prob.model.load._cache
