@@ -99,6 +99,7 @@ def test_newton_norm_measures_u_aero_relative_to_the_semi_span():
     expected = np.sqrt(sum(np.sum(v ** 2) for k, v in parts.items() if k != "u_aero")
                        + np.sum((parts["u_aero"] / span) ** 2))
     assert np.linalg.norm(parts["u_aero"]) > 0.0
+    # the same residual vector, a 2-norm of ~1e3 entries in another order: gamma_1000 ~ 1e-13; 1e-12
     assert_near_equal(norm, expected, 1e-12)
 
 

@@ -38,6 +38,7 @@ def _problem(mode, direct=False, reference=False, cant=45.0, coupling="linear", 
         trim.nonlinear_solver.options.set(atol=1e-16, rtol=1e-16, maxiter=6, err_on_non_converge=False)
     prob.set_val("twist_cp", [1.0, 0.5, -1.0])
     prob.run_model()
+    # TrimNewton stops below atol 1e-9 on the relative lift error (BalanceComp normalize=True): 1e-8
     assert_near_equal(prob.get_val("p.lift", units="N"), POINT.lift_target, 1e-8)
     return prob
 
@@ -54,6 +55,10 @@ def test_bordered_solve_equals_the_assembled_lu(coupling):
             scale = max(np.abs(ref).max(), 1e-30)
             worst = max(worst, np.abs(J[key] - ref).max() / scale)
     print(f"{coupling}: worst block difference bordered vs assembled LU {worst:.1e}")
+    # derivation: the bordered solve's loop stops at rtol 1e-10 (kappa ~ 1.1) and the refined LU is
+    # accurate to ~u cond(J) after refinement (~4e-11 here); relative to each block's own largest
+    # entry the bound grows as that block shrinks against its row (as in test_adjoint_block_gs):
+    # measured 6.9e-12; kept, the metric (not the number) is what would need changing
     assert worst < 1e-9
 
 
@@ -81,7 +86,7 @@ def test_trim_newton_converges_quadratically():
     record = newton._iter_get_norm
     newton._iter_get_norm = lambda: norms.append(record()) or norms[-1]
     prob.run_model()
-    errors = [e for e in norms if e > 1e-13]
+    errors = [e for e in norms if e > 1e-13]      # the round-off floor of a relative lift error: ~100 u
     print("relative lift error per trim Newton iteration:", ", ".join(f"{e:.1e}" for e in norms))
     assert len(errors) >= 3
     ratios = [errors[k + 1] / errors[k] ** 2 for k in range(len(errors) - 1)]
@@ -153,4 +158,5 @@ def test_trim_totals_with_every_loop_linear_solver():
         for mode in ("fwd", "rev"):
             J = analytic_totals(_problem(mode, linear_solver=linear_solver), FUNCTIONALS, DESIGN)
             worst = max(np.abs(J[k] - ref[k]).max() / max(np.abs(ref[k]).max(), 1e-30) for k in ref)
+            # each loop solver to its tolerance (rtol 1e-10, the LU refined): as in the test above
             assert worst < 1e-9, (linear_solver, mode, worst)
