@@ -4,6 +4,14 @@ import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
+# Tolerances tighter than 1e-8 here are the round-off of closed-form geometry: at most ~40 roundings
+# (sin, cos, hypot within 1 ulp; Rodrigues rotations; planform interpolation) of terms no larger than
+# the coordinates (|x| <= 16 m) or than the areas summed, i.e. <= gamma_40 ~ 4.4e-15 relative; the
+# values used (1e-12 to 1e-14) sit between that and any geometric defect (>= 1e-6 m). Where the two
+# sides are copies of one computed value or rotations of a point on the rotation axis (exact: a zero
+# arm), the comparison is exact by construction and 1e-15 is used.
+
+from tests.tolerances import gamma
 from aeroelastic_components.presets import (BOX_MESHES, ELEMENT_SIZES_M, atr72_folding_wing, load_seed,
                                             paper_sections, wingbox_parameters)
 
@@ -53,7 +61,7 @@ def test_spans_chords_and_hinge_location():
     # fold line: streamwise through the tip chord, at y = b; hinge on the 0.4-chord point:
     # x = x_le(tip) + 0.4 c_t = 0.25 (c_r - c_t) + 0.4 c_t
     assert_near_equal(geo.hinge_point, [0.25 * (cr - ct) + A["elastic_axis_chord_fraction"] * ct, b, 0.0], 1e-14)
-    assert_near_equal(geo.hinge_axis, [1.0, 0.0, 0.0], 1e-15)
+    assert_near_equal(geo.hinge_axis, [1.0, 0.0, 0.0], 1e-15)   # the preset's fold line: exact
     # winglet: span 1.5 m, chords 1.53 / 0.72 m, flat extension at cant 0
     gw = geo.aero_layout.grid(geo.x_aero0(), "winglet")
     assert_near_equal(gw[:, -1, 1], np.full(gw.shape[0], b + A["winglet_span_m"]), 1e-14)
@@ -80,7 +88,9 @@ def test_table5_node_and_element_counts(row):
         nodes = lay.segment(name).nodes
         le = np.linalg.norm(np.diff(x[nodes], axis=0), axis=1)
         n = len(le)
-        assert_near_equal(le, np.full(n, le.mean()), 1e-9)  # equal elements
+        # equal elements: differences of coordinates |x| <= 15 m, each off by u |x| / le relative
+        assert_near_equal(le, np.full(n, le.mean()), 4 * gamma(2) * 15.0 / le.mean())
+        # + 1e-15 m: the mean's own round-off (~u |x| / n, far below)
         assert abs(le.mean() - row["element_size_m"]) <= row["element_size_m"] / (2 * n) + 1e-15
     # the whole line root -> winglet tip is ~15.05 m (json note): 602 * 0.025 = 15.05
     total = sum(np.linalg.norm(np.diff(x[lay.segment(s).nodes], axis=0), axis=1).sum() for s in lay.names)
@@ -110,7 +120,7 @@ def test_wingbox_parameters_chord_depth_and_root_stress():
     n = lay.element_slice("wing").stop
     eta_mid = (np.arange(n) + 0.5) * b / n
     assert_near_equal(p.chord[:n], cr + (ct - cr) * eta_mid / b, 1e-13)
-    assert_near_equal(p.depth, geo.beam_thickness(), 1e-15)
+    assert_near_equal(p.depth, geo.beam_thickness(), 1e-15)     # the same values: exact
     assert_near_equal(p.depth[:n], 0.15 * p.chord[:n], 1e-14)
     assert 0.0 < p.front_spar < geo.wing.elastic_axis < p.rear_spar < 1.0
     assert np.all(p.skin_thickness > 0) and np.all(p.spar_thickness > 0)

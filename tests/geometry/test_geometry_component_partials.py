@@ -8,6 +8,13 @@ import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
+# Tolerances tighter than 1e-8 here are the round-off of closed-form geometry: at most ~40 roundings
+# (sin, cos, hypot within 1 ulp; Rodrigues rotations; planform interpolation) of terms no larger than
+# the coordinates (|x| <= 16 m) or than the areas summed, i.e. <= gamma_40 ~ 4.4e-15 relative; the
+# values used (1e-12 to 1e-14) sit between that and any geometric defect (>= 1e-6 m). Where the two
+# sides are copies of one computed value or rotations of a point on the rotation axis (exact: a zero
+# arm), the comparison is exact by construction and 1e-15 is used.
+
 from aeroelastic_components.geometry import BeamMesh, WingletPlanform, WingPlanform
 from aeroelastic_components.geometry.wing_geometry import WingGeometry
 
@@ -73,6 +80,7 @@ def test_outputs_and_defaults_from_the_planforms():
     p.run_model()
     geo = p.model.geo.folding_wing
     assert_near_equal(p.get_val("twist_cp"), np.array(WING.twist_deg), 0.0)
+    # the component calls the same kernel on the same inputs: exact by construction
     assert_near_equal(p.get_val("x_aero0"), geo.x_aero0(), 1e-15)
     assert_near_equal(p.get_val("x_struct0"), geo.x_struct0(), 1e-15)
     assert_near_equal(p.get_val("beam_chord"), geo.beam_chord(), 1e-15)

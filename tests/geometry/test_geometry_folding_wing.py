@@ -5,8 +5,16 @@ import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
 from aeroelastic_components.geometry import BeamMesh, FoldingWing, WingletPlanform, WingPlanform
+from tests.tolerances import gamma
 
 MESH = BeamMesh(wing_elements=12, winglet_elements=5)
+
+# Tolerances tighter than 1e-8 here are the round-off of closed-form geometry: at most ~40 roundings
+# (sin, cos, hypot within 1 ulp; Rodrigues rotations; planform interpolation) of terms no larger than
+# the coordinates (|x| <= 16 m) or than the areas summed, i.e. <= gamma_40 ~ 4.4e-15 relative; the
+# values used (1e-12 to 1e-14) sit between that and any geometric defect (>= 1e-6 m). Where the two
+# sides are copies of one computed value or rotations of a point on the rotation axis (exact: a zero
+# arm), the comparison is exact by construction and 1e-15 is used.
 
 
 def wing(**kw):
@@ -49,8 +57,10 @@ def test_cant_zero_is_one_flat_planform(dihedral):
     xs = geo.x_struct0()
     assert_near_equal(xs @ n_plane, np.zeros(len(xs)), 1e-12)
     a, b = geo.beam_layout.hinge
-    assert_near_equal(xs[a], xs[b], 1e-15)
-    assert_near_equal(xs[a], geo.hinge_point, 1e-15)
+    assert_near_equal(xs[a], xs[b], 1e-15)                   # one point, two nodes: exact
+    # the hinge point from the planform vs the beam node on the elastic axis: two computations of a
+    # few roundings each (gamma_10 a side)
+    assert_near_equal(xs[a], geo.hinge_point, 2 * gamma(10))
 
 
 @pytest.mark.parametrize("dihedral", [0.0, -4.0])
@@ -252,7 +262,8 @@ def test_twisting_winglet_fold_line_turns_with_the_wing_tip_twist(cant):
     p_h = geo.hinge_point
     assert_near_equal(geo.x_aero0()[sl], _rotate(geo0.x_aero0()[sl], p_h, span_dir, -3.0), 1e-12)
     assert_near_equal(geo.x_struct0()[nodes], _rotate(geo0.x_struct0()[nodes], p_h, span_dir, -3.0), 1e-12)
-    assert_near_equal(geo.hinge_axis, _rotate(np.array([[1.0, 0.0, 0.0]]), 0.0, span_dir, -3.0)[0], 1e-15)
+    # two codes rotate the axis by -3 deg (sin/cos within 1 ulp, ~10 roundings a side)
+    assert_near_equal(geo.hinge_axis, _rotate(np.array([[1.0, 0.0, 0.0]]), 0.0, span_dir, -3.0)[0], 2 * gamma(10))
     wing_nodes = geo.beam_layout.segment("wing").nodes
     assert_near_equal(geo.x_struct0()[wing_nodes], geo0.x_struct0()[wing_nodes], 1e-15)
 
