@@ -50,7 +50,7 @@ def test_grid_records_nine_successful_cases_and_the_bad_one_failed(sweep):
 
 
 def test_report_values_equal_direct_runs(sweep):
-    """Each successful case = a fresh direct analysis of the same (cant, twist) point, to 1e-10."""
+    """Each successful case = a fresh direct analysis of the same (cant, twist) point, to the loop solver's tolerance."""
     path, _ = sweep
     cases = read_cases(path)
     points = seed_flight_points()
@@ -63,7 +63,9 @@ def test_report_values_equal_direct_runs(sweep):
         prob.run_model()
         for p in points:
             for q in RESPONSES:
-                assert_near_equal(c.values[(p.name, q)], prob.get_val(f"{p.name}.{q}")[0], 1e-10)
+                # linear coupling: one Newton step, its linear system solved by the loop to rtol 1e-10
+                # from another start in each run: 2 rtol / (1 - q / q_div) ~ 4e-10 of the response
+                assert_near_equal(c.values[(p.name, q)], prob.get_val(f"{p.name}.{q}")[0], 5e-10)
 
 
 def test_report_cli_writes_csv_and_contours(sweep, tmp_path, capsys):

@@ -6,6 +6,7 @@ from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
 
 from aeroelastic_components.common import atmosphere as atm
 from aeroelastic_components.common.flight_conditions import FlightConditions
+from tests.tolerances import gamma
 
 
 def test_seed_dynamic_pressures():
@@ -14,7 +15,8 @@ def test_seed_dynamic_pressures():
     assert_near_equal(atm.dynamic_pressure(p, 0.4), 11348.4, 1e-6)
     assert_near_equal(rho, 1.225, 1e-4)
     # seed eq. (21) uses p = 41110 Pa at 7000 m: exact with that pressure ...
-    assert_near_equal(atm.dynamic_pressure(41110.0, 0.4), 4604.32, 1e-9)
+    # q = gamma p M^2 / 2: 3 roundings, and 4604.32 itself rounded: gamma_4
+    assert_near_equal(atm.dynamic_pressure(41110.0, 0.4), 4604.32, gamma(4))
     # ... and ISA gives 41105.25 Pa at 7000 m, which the seed rounds to 4 significant figures
     # (41110 Pa): q agrees to 1.2e-4 relative, so test at 2e-4
     T, p, rho = atm.isa(7000.0)
@@ -44,7 +46,10 @@ def test_flight_conditions_partials(h):
     prob.set_val("altitude", h)
     prob.set_val("mach", 0.4)
     prob.run_model()
-    assert_near_equal(prob.get_val("v"), 0.4 * np.sqrt(1.4 * atm.R_AIR * prob.get_val("T")), 1e-12)
+    # the same 4 roundings and a sqrt on each side: gamma_5 a side
+    assert_near_equal(prob.get_val("v"), 0.4 * np.sqrt(1.4 * atm.R_AIR * prob.get_val("T")), 2 * gamma(5))
+    # complex step: no cancellation; the analytic partials of the standard atmosphere (exp, pow):
+    # ~20 roundings of O(1) relative terms, gamma_20 ~ 2e-15; 1e-10 far below a wrong term, kept
     assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-10, rtol=1e-10)
 
 

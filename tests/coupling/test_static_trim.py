@@ -48,7 +48,7 @@ def test_trimmed_static_analysis_reaches_the_lift(model):
     m = load_model(model)
     trimmed = run_static(m)
     assert trimmed["converged"] and trimmed["trimmed"] and trimmed["trim_iterations"] <= 4
-    assert_near_equal(trimmed["lift"], 150e3, 1e-8)
+    assert_near_equal(trimmed["lift"], 150e3, 1e-8)   # TrimNewton stops below 1e-9 relative lift error
     # the trimmed alpha as an untrimmed analysis (the model without flight.lift)
     untrimmed_model = dict(m, flight=dict(m["flight"], lift=None, alpha_deg=trimmed["alpha_deg"]))
     plain = run_static(untrimmed_model)
