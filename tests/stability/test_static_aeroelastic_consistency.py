@@ -95,6 +95,8 @@ def test_lift_slope_equals_central_differences_in_alpha():
     cl = [StaticAeroelasticOperators(d, mach=MACH, alpha_deg=a + s * h).solve(q)["CL"] for s in (1, -1)]
     assert_near_equal(ops.lift_slope(q), (cl[0] - cl[1]) / (2 * np.radians(h)), 1e-7)
     # rigid: the same with the structure absent (q -> 0 limit of the elastic slope)
+    # physics: the elastic slope at q = 1e-6 Pa differs from the rigid one by ~q / q_div ~ 1e-11;
+    # round-off: the two solves' u cond(A_jj) ~ 1e-14: 1e-9 is above both and far below a defect
     assert_near_equal(ops.lift_slope(1e-6), ops.lift_slope(None), 1e-9)
 
 
@@ -118,6 +120,9 @@ def test_operator_solution_equals_coupled_openmdao_model(coupled_case):
     u_struct agree to 1e-8 (Newton atol 1e-8 on residuals of order E; direct linear solves)."""
     d, a, q, prob, _ = coupled_case
     sol = StaticAeroelasticOperators(d, mach=MACH, alpha_deg=a).solve(q)
+    # linear coupling with the direct (refined LU) loop solver: Newton's one step solves to u cond of
+    # the aeroelastic system (cond(K) ~ 3e7 scaled by 1 / (1 - q / q_div) = 2): ~1e-8 at worst
+    # normwise, measured 2.7e-13; 1e-8 kept (a missing coupling term is O(q / q_div) = 0.5)
     assert_near_equal(prob.get_val("pt.lift")[0], sol["lift"], 1e-8)
     assert_near_equal(prob.get_val("pt.CL")[0], sol["CL"], 1e-8)
     u = prob.get_val("pt.u_struct").ravel()

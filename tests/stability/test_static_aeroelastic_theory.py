@@ -57,6 +57,8 @@ def lifting_line_q_div(semi_span, a0=2.0 * np.pi, n_terms=200, n_modes=30, n_qua
     cl = (4.0 * b / c) * np.sin(np.outer(phq, n)) @ A          # (n_quad, n_modes): c_l of each twist mode
     Q = (np.sin(np.outer(yq, k)) * (e * c * dy)[:, None]).T @ cl
     lam = np.linalg.eigvals(Q / (GJ * k ** 2 * L / 2.0)[:, None])
+    # a classification, not an accuracy: LAPACK's real Schur form returns real eigenvalues with an
+    # exactly zero imaginary part and complex pairs with O(|lambda|) ones; 1e-9 separates them
     lam = lam[np.abs(lam.imag) <= 1e-9 * np.abs(lam).max()].real
     return 1.0 / lam.max()
 
@@ -147,6 +149,9 @@ def test_divergence_mode_is_the_torsion_sine():
     ry = u[:, 4] / u[-1, 4]
     y = np.linspace(0.0, L, u.shape[0])
     assert np.max(np.abs(ry - np.sin(np.pi * y / (2 * L)))) < 5e-2
+    # the in-plane dofs are decoupled from bending-torsion: zero in exact arithmetic; the computed
+    # eigenvector's round-off there is ~ u ||M|| / gap (the first torsion mode is well separated:
+    # gap / ||M|| ~ 0.5), ~1e-15 of the mode; 1e-9 kept, far below a real coupling (>= 1e-3)
     assert np.max(np.abs(u[:, [0, 1, 5]])) < 1e-9 * np.max(np.abs(u[:, 4]))
 
 
@@ -181,7 +186,7 @@ def test_lift_slope_ratio_has_its_pole_at_the_divergence_pressure():
     assert ops.lift_slope(1.01 * q_div) < 0.0
     # and the function matches the operator method
     r = lift_slope_ratio(d, 0.5 * q_div, mach=0.0)
-    assert abs(r.ratio / ratios[1] - 1.0) < 1e-12
+    assert abs(r.ratio / ratios[1] - 1.0) < 1e-12      # the same operators and solves: exact by construction
 
 
 def test_sweep_forward_lowers_and_sweep_back_removes_divergence():
