@@ -72,6 +72,33 @@ def plateau_estimate(study):
     return best, k
 
 
+def worst_solve_error(J, ref, mode):
+    """The largest error of J against ref on the scale a linear-solver tolerance bounds.
+
+    J, ref: {(of, wrt): array (n_of, n_wrt)} with the same keys. A reverse (adjoint) solve per output
+    entry that stops at a tolerance relative to its right-hand side errs by ~rtol kappa times the
+    largest entry of that Jacobian ROW; a forward solve per design-variable entry by ~rtol kappa
+    times the largest entry of that COLUMN. mode "rev": max|J - ref| / max|ref| along each row;
+    "fwd": along each column. (Against one small block's own largest entry the same error looks
+    larger as the block shrinks: that is not what the tolerance bounds.)
+    """
+    if mode not in ("fwd", "rev"):
+        raise ValueError(f"worst_solve_error: mode must be 'fwd' or 'rev', got {mode!r}")
+    group = 0 if mode == "rev" else 1
+    axis = 1 if mode == "rev" else 0
+    worst = 0.0
+    for name in {k[group] for k in ref}:
+        keys = [k for k in ref if k[group] == name]
+        stack = np.hstack if mode == "rev" else np.vstack
+        scale = np.max(stack([np.abs(ref[k]) for k in keys]), axis=axis)
+        err = np.max(stack([np.abs(J[k] - ref[k]) for k in keys]), axis=axis)
+        if np.any(err[scale == 0.0] != 0.0):
+            raise AssertionError(f"worst_solve_error: {name} has a zero reference {('row', 'column')[group]} "
+                                 "where J is not zero")
+        worst = max(worst, float(np.max(err[scale > 0.0] / scale[scale > 0.0], initial=0.0)))
+    return worst
+
+
 def analytic_totals(prob, of, wrt):
     """``compute_totals`` as a dict {(of, wrt): array (n_of, n_wrt_indices)} in the problem's mode.
 

@@ -24,6 +24,7 @@ from aeroelastic_components.solvers.loop_sweep import ReverseSweep
 from aeroelastic_components.coupling.static_model import FlightPoint
 
 from tests.coupling.opt_models import coarse_definition, model_problem
+from tests.coupling.totals_study import worst_solve_error
 
 POINT = FlightPoint("p", alpha_deg=4.0, mach=0.4, q=11348.4)
 FUNCTIONALS = ["p.CL", "p.CDi", "p.lift", "p.hinge_moment", "p.failure", "structural_mass",
@@ -40,19 +41,6 @@ def _problem(linear_solver, mode, coupling):
     prob.set_val("winglet_twist", 1.0)
     prob.run_model()
     return prob
-
-
-def _worst_block_error(J, ref):
-    """max over (functional, design variable) blocks of max|J - ref| / max|ref| (blocks with
-    max|ref| > 1e-12 of the largest entry of the functional's row)."""
-    worst = 0.0
-    for of in FUNCTIONALS:
-        row = max(np.max(np.abs(ref[of, wrt])) for wrt in DESIGN)
-        for wrt in DESIGN:
-            scale = np.max(np.abs(ref[of, wrt]))
-            if scale > 1e-12 * row:
-                worst = max(worst, np.max(np.abs(J[of, wrt] - ref[of, wrt])) / scale)
-    return worst
 
 
 @pytest.mark.parametrize("coupling", ["linear", "nonlinear"])
@@ -76,20 +64,16 @@ def test_adjoint_matches_direct_and_forward(coupling, monkeypatch):
                           lambda kind, iprint: om.LinearBlockGS(maxiter=400, rtol=1e-14, atol=1e-30, iprint=-1))
             prob = _problem("lbgs" if solver == "reference" else solver, mode, coupling)
         J[solver, mode] = prob.compute_totals(of=FUNCTIONALS, wrt=list(DESIGN))
-    err_direct = _worst_block_error(J["lbgs", "rev"], J["direct", "rev"])
-    err_fwd = _worst_block_error(J["lbgs", "rev"], J["reference", "fwd"])
-    err_loop_fwd = _worst_block_error(J["lbgs", "fwd"], J["reference", "fwd"])
-    print(f"\n{coupling}: adjoint sweeps per response {sweeps}; worst block error vs direct {err_direct:.1e}, "
+    err_direct = worst_solve_error(J["lbgs", "rev"], J["direct", "rev"], "rev")
+    err_fwd = worst_solve_error(J["lbgs", "rev"], J["reference", "fwd"], "rev")
+    err_loop_fwd = worst_solve_error(J["lbgs", "fwd"], J["reference", "fwd"], "fwd")
+    print(f"\n{coupling}: adjoint sweeps per response {sweeps}; worst error (rows; forward: columns) vs direct {err_direct:.1e}, "
           f"vs forward block GS {err_fwd:.1e}; LoopBlockGS forward vs it {err_loop_fwd:.1e}")
-    # rtol 1e-10 on the sweep update of the carried feedback (GMRES residual) leaves ~1e-11..1e-10 of
-    # the adjoint: measured 1.9e-11 (linear) and 4.3e-10 (nonlinear: hinge moment w.r.t. t_skin, a
-    # block 1e-3 of the row's largest) against the converged forward sweeps
-    # derivation: the loop stops at rtol 1e-10 of the GMRES residual, an adjoint error <= rtol
-    # kappa ||lambda|| with kappa ~ 1 / (1 - q / q_div) ~ 1.1, i.e. ~1e-10 of the row's largest entry;
-    # this metric divides by each block's own largest entry, so for the worst block (1e-3 of its row)
-    # the bound is ~1e-7, above 1e-9: the 1e-9 holds because GMRES overshoots rtol (margin 2.3x
-    # nonlinear). Left as is (tests/solvers is being refactored): the metric should be relative to
-    # the row's largest entry, where the derived bound ~2e-10 x 2 solves fits under 1e-9
+    # derivation: each adjoint solve stops at rtol 1e-10 of its GMRES residual; its error is
+    # <= rtol kappa ||lambda|| with kappa ~ 1 / (1 - q / q_div) ~ 1.1, i.e. ~1.1e-10 of the largest
+    # entry of its row (worst_solve_error's scale; a forward solve: of its column); the converged
+    # forward reference adds ~1e-14. Two such solves differ by at most ~2.2e-10: 1e-9 leaves 4x for the
+    # residual norm's scaling (GMRES measures it in the scaled space)
     assert err_fwd < 1e-9
     assert err_loop_fwd < 1e-9
     # the assembled LU of the badly scaled coupled Jacobian alone was the least accurate of the three
