@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 from openmdao.core.analysis_error import AnalysisError
 
+from aeroelastic_components.common import thread_pools
 from aeroelastic_components.coupling.static_model import FlightPoint, ModelDefinition, build_problem
 
 POINT = "point"
@@ -98,7 +99,7 @@ def static_aeroelastic_extras(d, point, q):
 
 
 def run_static(model, alpha_deg=None, mach=None, altitude=None, q=None, cant_deg=None, rigid=False,
-               definition=None, divergence=False, lift=None):
+               definition=None, divergence=False, lift=None, blas_threads=None, numba_threads=None):
     """Build and solve one static aeroelastic analysis of a checked model dict (``model_file``).
 
     Returns the results dict; ``converged`` is False (with ``message``) when the coupled solve
@@ -106,28 +107,33 @@ def run_static(model, alpha_deg=None, mach=None, altitude=None, q=None, cant_deg
     the rigid/elastic lift slopes and the divergence dynamic pressure (``static_aeroelastic_extras``,
     at the solved alpha). ``lift`` (N, half model; or the model's flight.lift) trims alpha to it
     (``trimmed``, ``trim_iterations``). ``wall_time`` (s) covers building and solving the model
-    in this process, imports excluded.
+    in this process, imports excluded. The run holds the thread pools at
+    ``thread_pools.choose(n_boxes, blas_threads, numba_threads)`` (BLAS at one thread unless the
+    user's environment or ``blas_threads`` says otherwise) and restores them after.
     """
     d = definition or ModelDefinition.from_model(model)
     if cant_deg is not None:
         d = d.with_cant(cant_deg)
     point = flight_point(model, alpha_deg, mach, altitude, q, lift)
-    t0 = time.perf_counter()
-    prob = build_problem(d, [point], rigid=rigid, geometry_partials=False)
-    converged, message = True, ""
-    try:
-        prob.run_model()
-    except AnalysisError as err:
-        converged, message = False, str(err)
-    wall = time.perf_counter() - t0
-    out = collect(prob, POINT, rigid) if converged else {}
-    trimmed = point.lift_target is not None
-    out.update(converged=converged, message=message, iterations=newton_iterations(prob, POINT),
-               wall_time=wall, rigid=rigid, altitude=point.altitude,
-               cant_deg=d.winglet.cant_deg if d.winglet is not None else None, trimmed=trimmed,
-               lift_target=point.lift_target, trim_iterations=trim_iterations(prob, POINT))
-    if divergence and converged and not rigid:
-        out.update(static_aeroelastic_extras(d, replace(point, alpha_deg=out["alpha_deg"]), out["q"]))
+    policy = thread_pools.choose(d.n_boxes, blas=blas_threads, numba=numba_threads)
+    with thread_pools.limited(policy):
+        t0 = time.perf_counter()
+        prob = build_problem(d, [point], rigid=rigid, geometry_partials=False, threads=None)
+        converged, message = True, ""
+        try:
+            prob.run_model()
+        except AnalysisError as err:
+            converged, message = False, str(err)
+        wall = time.perf_counter() - t0
+        out = collect(prob, POINT, rigid) if converged else {}
+        trimmed = point.lift_target is not None
+        out.update(converged=converged, message=message, iterations=newton_iterations(prob, POINT),
+                   wall_time=wall, rigid=rigid, altitude=point.altitude,
+                   cant_deg=d.winglet.cant_deg if d.winglet is not None else None, trimmed=trimmed,
+                   lift_target=point.lift_target, trim_iterations=trim_iterations(prob, POINT),
+                   blas_threads=policy.blas, numba_threads=policy.numba)
+        if divergence and converged and not rigid:
+            out.update(static_aeroelastic_extras(d, replace(point, alpha_deg=out["alpha_deg"]), out["q"]))
     return out
 
 

@@ -14,7 +14,8 @@ def _static(args):
 
     model = load_model(args.model)
     result = run_static(model, alpha_deg=args.alpha, mach=args.mach, altitude=args.altitude, q=args.q,
-                        cant_deg=args.cant, rigid=args.rigid, divergence=args.divergence, lift=args.lift)
+                        cant_deg=args.cant, rigid=args.rigid, divergence=args.divergence, lift=args.lift,
+                        blas_threads=args.blas_threads, numba_threads=args.numba_threads)
     print(format_summary(result))
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=1))
@@ -56,6 +57,12 @@ def build_parser():
     st.add_argument("--rigid", action="store_true", help="aerodynamics only, no structural coupling")
     st.add_argument("--divergence", action="store_true",
                     help="also rigid/elastic CL_alpha and the divergence dynamic pressure (SOL 144 extras)")
+    st.add_argument("--blas-threads", type=int, metavar="N",
+                    help="BLAS threads during the run (default 1, or as OPENBLAS_NUM_THREADS / OMP_NUM_THREADS "
+                         "set it; see aeroelastic_components.common.thread_pools)")
+    st.add_argument("--numba-threads", type=int, metavar="N",
+                    help="numba threads during the run (default 1 below 1000 boxes, else numba's default, or "
+                         "as NUMBA_NUM_THREADS sets it)")
     st.add_argument("--json", metavar="OUT", help="write the results as JSON")
     st.add_argument("--plot", metavar="DIR", help="write PNG plots of the deformation into DIR")
     st.set_defaults(func=_static)

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import openmdao.api as om
 
+from aeroelastic_components.common import thread_pools
 from aeroelastic_components.common.atmosphere import dynamic_pressure, isa
 from aeroelastic_components.coupling.coupled import CouplingOptions, StaticAeroelasticPoint
 from aeroelastic_components.common.flight_conditions import ALPHA_RANGE_DEG
@@ -127,6 +128,12 @@ class ModelDefinition:
     def folding_wing(self):
         return FoldingWing(self.wing, self.winglet, self.beam_mesh)
 
+    @property
+    def n_boxes(self):
+        """Aerodynamic boxes of the half model (wing and winglet)."""
+        surfaces = [self.wing] + ([self.winglet] if self.winglet is not None else [])
+        return sum(s.chordwise_boxes * s.spanwise_boxes for s in surfaces)
+
 
 def fixed_sections(definition, geo):
     """PBEAM-like sections ('paper' or 'explicit') and their stress recovery data at the box corners.
@@ -208,8 +215,16 @@ class StaticAeroelasticModel(om.Group):
                 safety_factor=float(d.safety_factor), trim=pt.lift_target is not None), promotes_inputs=shared)
 
 
-def build_problem(definition, points, rigid=False, geometry_partials=True, driver=None, reports=False):
-    """An ``om.Problem`` with a ``StaticAeroelasticModel``, set up and with the points' flight values set."""
+def build_problem(definition, points, rigid=False, geometry_partials=True, driver=None, reports=False,
+                  threads="auto"):
+    """An ``om.Problem`` with a ``StaticAeroelasticModel``, set up and with the points' flight values set.
+
+    threads : "auto" applies ``thread_pools.choose(definition.n_boxes)`` to this process (BLAS at one
+              thread, numba's count by model size; the user's environment variables win), a
+              ``thread_pools.ThreadPolicy`` applies that one, None leaves the thread pools alone
+    """
+    if threads is not None:
+        thread_pools.apply(_thread_policy(threads, definition))
     prob = om.Problem(reports=reports)
     prob.model.add_subsystem("model", StaticAeroelasticModel(definition=definition, points=list(points), rigid=rigid,
                                                              geometry_partials=geometry_partials), promotes=["*"])
@@ -218,6 +233,14 @@ def build_problem(definition, points, rigid=False, geometry_partials=True, drive
     prob.setup()
     set_flight_points(prob, points)
     return prob
+
+
+def _thread_policy(threads, definition):
+    if isinstance(threads, thread_pools.ThreadPolicy):
+        return threads
+    if isinstance(threads, str) and threads == "auto":
+        return thread_pools.choose(definition.n_boxes)
+    raise ValueError(f"threads must be 'auto', a thread_pools.ThreadPolicy or None, got {threads!r}")
 
 
 def set_flight_points(prob, points):
