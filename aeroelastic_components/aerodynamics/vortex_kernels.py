@@ -21,6 +21,8 @@ Conventions (see box_geometry.py for the box points)
 import numpy as np
 from numba import njit, prange
 
+import aeroelastic_components.common.numba_registries  # noqa: F401  (numba's start-up with the import)
+
 INV4PI = 1.0 / (4.0 * np.pi)
 CORE = 1e-10
 TREFFTZ_BLOCKS = 32        # parallel blocks of points in trefftz_drag_gradients (>= the threads)
@@ -28,7 +30,7 @@ TREFFTZ_BLOCKS = 32        # parallel blocks of points in trefftz_drag_gradients
 
 # The pair kernels are branch-free (the vortex core is a select, not an early return) and inlined,
 # so that LLVM vectorises the loops over the vortices k of aic_matrix and aic_gamma_derivatives
-# (AVX2 / AVX-512 on this machine: 2.5x and 3.5x faster than the branching loops, same values).
+# (SIMD over k; the values are those of the branching form).
 
 @njit(cache=True, inline="always")
 def _bound(px, py, pz, ax, ay, az, bx, by, bz):
@@ -271,19 +273,21 @@ def aic_gamma_derivatives(cp, nrm, pa, pb, gamma, sigma, symmetric, corners, n_p
     return jac, gcp, gn, dsig
 
 
-@njit(cache=True, parallel=True, fastmath={"reassoc"})
+@njit(cache=True, fastmath={"reassoc"})
 def trefftz_normalwash(py, pz, vy, vz, vgam):
     """Trefftz-plane velocity (v, w) at points (py, pz) of 2-D point vortices.
 
     A vortex of strength g at (y0, z0) with its axis along +x induces
     (v, w) = g / (2 pi) (-(z - z0), (y - y0)) / r^2; a point at a vortex gets zero.
-    Returns (n_p, 2) velocities (v, w); no (n_p, n_v) matrix is formed.
+    Returns (n_p, 2) velocities (v, w); no (n_p, n_v) matrix is formed. Serial: the points and
+    vortices are the spanwise wake edges (n_p, n_v of order 100), too few pairs for a parallel
+    region to pay for itself or for its larger compiled module to load.
     """
     n = py.shape[0]
     m = vy.shape[0]
     out = np.zeros((n, 2))
     inv2pi = 0.5 / np.pi
-    for i in prange(n):
+    for i in range(n):
         sv = 0.0
         sw = 0.0
         for k in range(m):

@@ -1,0 +1,187 @@
+"""``wall_time`` of ``aeroelastic static`` (build + solve in one process, imports excluded) against
+its goals, in fresh processes, with where the time goes.
+
+Cases
+  rectangular  OpenAeroStruct's rectangular-wing test (benchmarks/models/rectangular_wing.toml:
+               10 m span x 1 m chord, 8 x 40 boxes, 40 elements, nonlinear coupling); goal 0.15 s
+  finest       the seed's finest model (atr72_wingbox.toml at 0.005 m elements and the fine box
+               mesh: 3011 elements, 1800 boxes, linear coupling, case 3); goal 0.3 s
+
+A warm-up process first (numba's cache is then warm: a cold cache compiles every kernel once,
+which is not what a user pays after the first run), then --runs fresh processes per case, each
+calling ``run_static`` once; medians. The breakdown (medians, s):
+  imports      numpy, scipy, OpenMDAO; numba with its start-up (common.numba_registries); this
+               package (excluded from wall_time)
+  setup        Problem.setup (the model's components, their options and sparsity patterns)
+  final_setup  OpenMDAO's final_setup (vectors, transfers, the components' declared partials)
+  kernel loads the first call of each numba kernel a run uses (its cached machine code loaded),
+               wherever it happens (taken out of setup / final_setup when inside them)
+  dense LU     scipy.linalg.lu_factor (the influence matrix)
+  solve rest   the rest of run_model (kernels' work, sparse beam factorisation, Newton, OpenMDAO)
+and the whole process as the operating system saw it (wall clock from the parent).
+``--against DIR`` runs the same children on another checkout of the package (a baseline) in turn
+with this one (A B A B ...), and prints its table and the ratio of the medians.
+
+    python benchmarks/bench_wall_time.py [--runs 5] [--case rectangular|finest|all] [--against DIR]
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+GOALS = {"rectangular": 0.15, "finest": 0.3}
+
+
+def child(case):
+    """One run in this fresh process; prints its timings as JSON on the last line."""
+    t0 = time.perf_counter()
+    import numpy  # noqa: F401
+    import scipy.linalg
+    import scipy.sparse.linalg
+    import openmdao.api as om
+    t1 = time.perf_counter()
+    try:
+        import aeroelastic_components.common.numba_registries  # noqa: F401
+    except ImportError:                                   # an older checkout, for a baseline
+        import numba  # noqa: F401
+    t2 = time.perf_counter()
+    from numba.core import dispatcher
+    from aeroelastic_components.app.analysis import run_static
+    from aeroelastic_components.app.model_file import load_model
+    from aeroelastic_components.app.paper_cases import MODELS_DIR, model_definition
+    from aeroelastic_components.coupling.static_model import ModelDefinition
+    t3 = time.perf_counter()
+
+    spent = {"setup": 0.0, "final_setup": 0.0, "dense LU": 0.0}
+    kernels = {}
+    phase = []                  # the timed phases being run (a kernel load inside one is not counted twice)
+
+    def timed(key, fn):
+        def call(*args, **kw):
+            t = time.perf_counter()
+            phase.append(key)
+            try:
+                return fn(*args, **kw)
+            finally:
+                phase.pop()
+                spent[key] += time.perf_counter() - t
+        return call
+
+    om.Problem.setup = timed("setup", om.Problem.setup)
+    om.Problem.final_setup = timed("final_setup", om.Problem.final_setup)
+    scipy.linalg.lu_factor = timed("dense LU", scipy.linalg.lu_factor)
+    compile_for_args = dispatcher.Dispatcher._compile_for_args
+
+    def load(self, *args, **kw):
+        t = time.perf_counter()
+        try:
+            return compile_for_args(self, *args, **kw)
+        finally:
+            dt = time.perf_counter() - t
+            kernels[self.py_func.__name__] = kernels.get(self.py_func.__name__, 0.0) + dt
+            if phase:
+                spent[phase[-1]] -= dt
+    dispatcher.Dispatcher._compile_for_args = load
+
+    if case == "rectangular":
+        model = load_model(HERE / "models" / "rectangular_wing.toml")
+        definition = None
+    else:
+        model = load_model(MODELS_DIR / "atr72_wingbox.toml")
+        definition = model_definition(ModelDefinition.from_model(model), 0.005, "fine")
+    r = run_static(model, definition=definition)
+    if not r["converged"]:
+        raise SystemExit(f"{case}: not converged: {r['message']}")
+    wall = r["wall_time"]
+    loads = sum(kernels.values())
+    out = {"imports numpy/scipy/OpenMDAO": t1 - t0, "imports numba + start-up": t2 - t1,
+           "imports this package": t3 - t2, "wall_time": wall, "setup": spent["setup"],
+           "final_setup": spent["final_setup"], "kernel loads": loads, "dense LU": spent["dense LU"],
+           "solve rest": wall - spent["setup"] - spent["final_setup"] - loads - spent["dense LU"],
+           "kernels": kernels, "elements": r["n_elements"], "boxes": r["n_boxes"], "CL": r["CL"],
+           "threads": f"{r.get('blas_threads')}/{r.get('numba_threads')}"}
+    print(json.dumps(out))
+
+
+def run_child(case, root=ROOT):
+    """One fresh process running ``case`` with the package of ``root``; its timings."""
+    env = dict(os.environ, PYTHONPATH=str(root))
+    t = time.perf_counter()
+    proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--child", case], cwd=root, env=env,
+                          capture_output=True, text=True, check=True)
+    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    out["process"] = time.perf_counter() - t
+    return out
+
+
+ROWS = ("imports numpy/scipy/OpenMDAO", "imports numba + start-up", "imports this package", "setup",
+        "final_setup", "kernel loads", "dense LU", "solve rest", "wall_time", "process")
+
+
+def table(results, title):
+    cases = list(results)
+    runs = len(next(iter(results.values())))
+    med = {c: {k: statistics.median(r[k] for r in rs) for k in ROWS} for c, rs in results.items()}
+    first = {c: rs[0] for c, rs in results.items()}
+    print(f"\n{title}: aeroelastic static, medians of {runs} fresh processes (after a warm-up process)")
+    for c in cases:
+        print(f"  {c}: {first[c]['elements']} elements, {first[c]['boxes']} boxes, "
+              f"BLAS/numba threads {first[c]['threads']}, CL {first[c]['CL']:.10f}")
+    head = f"{'':<30}" + "".join(f"{c:>14}" for c in cases)
+    print(head)
+    print("-" * len(head))
+    for k in ROWS:
+        if k == "wall_time":
+            print("-" * len(head))
+        print(f"{k + ' (s)':<30}" + "".join(f"{med[c][k]:>14.3f}" for c in cases))
+    print(f"{'goal wall_time (s)':<30}" + "".join(f"{GOALS[c]:>14.3f}" for c in cases))
+    print(f"{'wall_time / goal':<30}" + "".join(f"{med[c]['wall_time'] / GOALS[c]:>14.2f}" for c in cases))
+    print(f"{'wall_time min..max (s)':<30}" + "".join(
+        f"{min(r['wall_time'] for r in results[c]):>7.3f}..{max(r['wall_time'] for r in results[c]):<5.3f}"
+        for c in cases))
+    names = sorted({n for rs in results.values() for r in rs for n in r["kernels"]})
+    print("kernel loads (first call, medians, ms)")
+    for n in names:
+        print(f"  {n:<28}" + "".join(
+            f"{statistics.median(r['kernels'].get(n, 0.0) for r in results[c]) * 1e3:>14.1f}" for c in cases))
+    return med
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--case", choices=("rectangular", "finest", "all"), default="all")
+    ap.add_argument("--against", metavar="DIR", help="another checkout of the package, run in turn with this one")
+    ap.add_argument("--child", help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.child:
+        child(args.child)
+        return
+    cases = ("rectangular", "finest") if args.case == "all" else (args.case,)
+    roots = {"this checkout": ROOT}
+    if args.against:
+        roots["against " + args.against] = Path(args.against).resolve()
+    for root in roots.values():                       # warm-up: numba's cache, the OS file cache
+        for case in cases:
+            run_child(case, root)
+    results = {label: {c: [] for c in cases} for label in roots}
+    for _ in range(args.runs):
+        for case in cases:
+            for label, root in roots.items():
+                results[label][case].append(run_child(case, root))
+    meds = {label: table(results[label], label) for label in roots}
+    if args.against:
+        a, b = meds.values()
+        print("\nthis checkout / against, ratio of the medians")
+        for k in ("setup", "final_setup", "kernel loads", "dense LU", "wall_time", "process"):
+            print(f"{k:<30}" + "".join(f"{a[c][k] / b[c][k]:>14.2f}" for c in cases))
+
+
+if __name__ == "__main__":
+    main()
