@@ -69,3 +69,29 @@ def test_build_problem_rejects_bad_threads():
     from aeroelastic_components.coupling.static_model import _thread_policy
     with pytest.raises(ValueError, match="threads must be 'auto'"):
         _thread_policy(2, None)
+
+
+def _small_model():
+    from aeroelastic_components.app.model_file import parse_model
+    return parse_model({"wing": {"semi_span": 5.0, "root_chord": 1.0, "tip_chord": 1.0, "chordwise_boxes": 2,
+                                 "spanwise_boxes": 6},
+                        "structure": {"elements": {"wing": 6}}, "flight": {"q": 1000.0, "alpha_deg": 2.0}})
+
+
+def test_box_count_is_the_lattice_count():
+    from aeroelastic_components.coupling.static_model import ModelDefinition
+    from aeroelastic_components.app.model_file import load_model
+    from aeroelastic_components.app.paper_cases import MODELS_DIR
+    for d in (ModelDefinition.from_model(_small_model()),
+              ModelDefinition.from_model(load_model(MODELS_DIR / "atr72_wingbox.toml"))):
+        assert d.n_boxes == d.folding_wing().aero_layout.n_boxes
+
+
+def test_run_static_holds_the_policy_and_restores_the_pools():
+    from aeroelastic_components.app.analysis import run_static
+    before_blas, before_numba = _blas_counts(), numba.get_num_threads()
+    r = run_static(_small_model(), blas_threads=1, numba_threads=1)
+    assert r["converged"]
+    assert (r["blas_threads"], r["numba_threads"]) == (1, 1)
+    assert _blas_counts() == before_blas
+    assert numba.get_num_threads() == before_numba
