@@ -273,21 +273,19 @@ def aic_gamma_derivatives(cp, nrm, pa, pb, gamma, sigma, symmetric, corners, n_p
     return jac, gcp, gn, dsig
 
 
-@njit(cache=True, fastmath={"reassoc"})
+@njit(cache=True, parallel=True, fastmath={"reassoc"})
 def trefftz_normalwash(py, pz, vy, vz, vgam):
     """Trefftz-plane velocity (v, w) at points (py, pz) of 2-D point vortices.
 
     A vortex of strength g at (y0, z0) with its axis along +x induces
     (v, w) = g / (2 pi) (-(z - z0), (y - y0)) / r^2; a point at a vortex gets zero.
-    Returns (n_p, 2) velocities (v, w); no (n_p, n_v) matrix is formed. Serial: the points and
-    vortices are the spanwise wake edges (n_p, n_v of order 100), too few pairs for a parallel
-    region to pay for itself or for its larger compiled module to load.
+    Returns (n_p, 2) velocities (v, w); no (n_p, n_v) matrix is formed.
     """
     n = py.shape[0]
     m = vy.shape[0]
     out = np.zeros((n, 2))
     inv2pi = 0.5 / np.pi
-    for i in range(n):
+    for i in prange(n):
         sv = 0.0
         sw = 0.0
         for k in range(m):
