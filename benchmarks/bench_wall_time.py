@@ -9,7 +9,7 @@ Cases
 
 A warm-up process first (numba's cache is then warm: a cold cache compiles every kernel once,
 which is not what a user pays after the first run), then --runs fresh processes per case, each
-calling ``run_static`` once; medians. The breakdown (medians, s):
+building and solving the case with ``run_static``; medians. The breakdown of that first run (s):
   imports      numpy, scipy, OpenMDAO; numba with its start-up (common.numba_registries); this
                package (excluded from wall_time)
   setup        Problem.setup (the model's components, their options and sparsity patterns)
@@ -18,11 +18,16 @@ calling ``run_static`` once; medians. The breakdown (medians, s):
                wherever it happens (taken out of setup / final_setup when inside them)
   dense LU     scipy.linalg.lu_factor (the influence matrix)
   solve rest   the rest of run_model (kernels' work, sparse beam factorisation, Newton, OpenMDAO)
-and the whole process as the operating system saw it (wall clock from the parent).
+then "second run", the wall_time of building and solving the same model again in that process
+(kernels loaded), and "process", the whole child process (imports and both runs; wall clock from
+the parent).
 ``--against DIR`` runs the same children on another checkout of the package (a baseline) in turn
-with this one (A B A B ...), and prints its table and the ratio of the medians.
+with this one (A B A B ...), and prints its table and the ratio of the medians. ``--policy-study``
+adds wall_time for each BLAS x numba thread count, with and without a busy neighbour process
+(the measurements behind common.thread_pools' policy).
 
     python benchmarks/bench_wall_time.py [--runs 5] [--case rectangular|finest|all] [--against DIR]
+                                         [--policy-study]
 """
 import argparse
 import json
@@ -38,8 +43,9 @@ ROOT = HERE.parent
 GOALS = {"rectangular": 0.15, "finest": 0.3}
 
 
-def child(case):
-    """One run in this fresh process; prints its timings as JSON on the last line."""
+def child(case, blas=None, numba=None):
+    """One run in this fresh process (thread counts: the policy's, or ``blas`` / ``numba`` when
+    given), then a second one of the same model in it; prints the timings as JSON on the last line."""
     t0 = time.perf_counter()
     import numpy  # noqa: F401
     import scipy.linalg
@@ -95,7 +101,8 @@ def child(case):
     else:
         model = load_model(MODELS_DIR / "atr72_wingbox.toml")
         definition = model_definition(ModelDefinition.from_model(model), 0.005, "fine")
-    r = run_static(model, definition=definition)
+    threads = {} if blas is None and numba is None else {"blas_threads": blas, "numba_threads": numba}
+    r = run_static(model, definition=definition, **threads)
     if not r["converged"]:
         raise SystemExit(f"{case}: not converged: {r['message']}")
     wall = r["wall_time"]
@@ -104,24 +111,26 @@ def child(case):
            "imports this package": t3 - t2, "wall_time": wall, "setup": spent["setup"],
            "final_setup": spent["final_setup"], "kernel loads": loads, "dense LU": spent["dense LU"],
            "solve rest": wall - spent["setup"] - spent["final_setup"] - loads - spent["dense LU"],
-           "kernels": kernels, "elements": r["n_elements"], "boxes": r["n_boxes"], "CL": r["CL"],
+           "kernels": dict(kernels), "elements": r["n_elements"], "boxes": r["n_boxes"], "CL": r["CL"],
            "threads": f"{r.get('blas_threads')}/{r.get('numba_threads')}"}
+    out["second run"] = run_static(model, definition=definition, **threads)["wall_time"]
     print(json.dumps(out))
 
 
-def run_child(case, root=ROOT):
-    """One fresh process running ``case`` with the package of ``root``; its timings."""
+def run_child(case, root=ROOT, threads=()):
+    """One fresh process running ``case`` with the package of ``root`` (``threads``: extra
+    ``--blas N --numba N`` arguments); its timings."""
     env = dict(os.environ, PYTHONPATH=str(root))
     t = time.perf_counter()
-    proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--child", case], cwd=root, env=env,
-                          capture_output=True, text=True, check=True)
+    proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--child", case, *threads], cwd=root,
+                          env=env, capture_output=True, text=True, check=True)
     out = json.loads(proc.stdout.strip().splitlines()[-1])
     out["process"] = time.perf_counter() - t
     return out
 
 
 ROWS = ("imports numpy/scipy/OpenMDAO", "imports numba + start-up", "imports this package", "setup",
-        "final_setup", "kernel loads", "dense LU", "solve rest", "wall_time", "process")
+        "final_setup", "kernel loads", "dense LU", "solve rest", "wall_time", "second run", "process")
 
 
 def table(results, title):
@@ -153,15 +162,52 @@ def table(results, title):
     return med
 
 
+SPIN = "import sys, time\nend = time.monotonic() + float(sys.argv[1])\nwhile time.monotonic() < end:\n    pass\n"
+
+
+def policy_study(cases, runs):
+    """wall_time (first and second run in a process) for BLAS x numba thread counts, with no
+    neighbour and with a busy one (a subprocess spinning one core, bounded in time): the
+    measurements behind common.thread_pools' policy."""
+    cores = os.cpu_count() or 1
+    counts = sorted({1, cores})
+    print(f"\nthread counts: wall_time medians of {runs} fresh processes (first run / second run in the process)")
+    head = f"{'case':<12} {'BLAS':>4} {'numba':>5} {'no neighbour s':>18} {'busy neighbour s':>18}"
+    print(head)
+    print("-" * len(head))
+    for case in cases:
+        run_child(case)
+        for blas in counts:
+            for numba in counts:
+                cells = []
+                for busy in (False, True):
+                    rows = []
+                    for _ in range(runs):
+                        spin = subprocess.Popen([sys.executable, "-c", SPIN, "120"]) if busy else None
+                        try:
+                            rows.append(run_child(case, threads=("--blas", str(blas), "--numba", str(numba))))
+                        finally:
+                            if spin is not None:
+                                spin.kill()
+                                spin.wait()
+                    cells.append(f"{statistics.median(r['wall_time'] for r in rows):.3f} / "
+                                 f"{statistics.median(r['second run'] for r in rows):.3f}")
+                print(f"{case:<12} {blas:>4} {numba:>5} {cells[0]:>18} {cells[1]:>18}")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--case", choices=("rectangular", "finest", "all"), default="all")
     ap.add_argument("--against", metavar="DIR", help="another checkout of the package, run in turn with this one")
+    ap.add_argument("--policy-study", action="store_true",
+                    help="also wall_time for BLAS x numba thread counts, with and without a busy neighbour")
     ap.add_argument("--child", help=argparse.SUPPRESS)
+    ap.add_argument("--blas", type=int, help=argparse.SUPPRESS)
+    ap.add_argument("--numba", type=int, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:
-        child(args.child)
+        child(args.child, args.blas, args.numba)
         return
     cases = ("rectangular", "finest") if args.case == "all" else (args.case,)
     roots = {"this checkout": ROOT}
@@ -181,6 +227,8 @@ def main(argv=None):
         print("\nthis checkout / against, ratio of the medians")
         for k in ("setup", "final_setup", "kernel loads", "dense LU", "wall_time", "process"):
             print(f"{k:<30}" + "".join(f"{a[c][k] / b[c][k]:>14.2f}" for c in cases))
+    if args.policy_study:
+        policy_study(cases, args.runs)
 
 
 if __name__ == "__main__":
