@@ -43,8 +43,8 @@ ROOT = HERE.parent
 GOALS = {"rectangular": 0.15, "finest": 0.3}
 
 
-def child(case, blas=None, numba=None):
-    """One run in this fresh process (thread counts: the policy's, or ``blas`` / ``numba`` when
+def child(case, blas_threads=None, numba_threads=None):
+    """One run in this fresh process (thread counts: the policy's, or ``blas_threads`` / ``numba_threads`` when
     given), then a second one of the same model in it; prints the timings as JSON on the last line."""
     t0 = time.perf_counter()
     import numpy  # noqa: F401
@@ -101,7 +101,8 @@ def child(case, blas=None, numba=None):
     else:
         model = load_model(MODELS_DIR / "atr72_wingbox.toml")
         definition = model_definition(ModelDefinition.from_model(model), 0.005, "fine")
-    threads = {} if blas is None and numba is None else {"blas_threads": blas, "numba_threads": numba}
+    threads = ({} if blas_threads is None and numba_threads is None
+               else {"blas_threads": blas_threads, "numba_threads": numba_threads})
     r = run_static(model, definition=definition, **threads)
     if not r["converged"]:
         raise SystemExit(f"{case}: not converged: {r['message']}")
@@ -123,7 +124,9 @@ def run_child(case, root=ROOT, threads=()):
     env = dict(os.environ, PYTHONPATH=str(root))
     t = time.perf_counter()
     proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--child", case, *threads], cwd=root,
-                          env=env, capture_output=True, text=True, check=True)
+                          env=env, capture_output=True, text=True)
+    if proc.returncode:
+        raise SystemExit(f"{case} with the package of {root} failed:\n{proc.stderr}")
     out = json.loads(proc.stdout.strip().splitlines()[-1])
     out["process"] = time.perf_counter() - t
     return out
