@@ -21,6 +21,8 @@ Conventions (see box_geometry.py for the box points)
 import numpy as np
 from numba import njit, prange
 
+import aeroelastic_components.common.numba_registries  # noqa: F401  (numba's start-up with the import)
+
 INV4PI = 1.0 / (4.0 * np.pi)
 CORE = 1e-10
 TREFFTZ_BLOCKS = 32        # parallel blocks of points in trefftz_drag_gradients (>= the threads)
