@@ -6,6 +6,10 @@ registers all its typing and lowering implementations (``numba.np.*``, ``numba.c
 uses. Importing this module pays it once, as part of importing the kernels (like ``import numba``
 itself), so that the first call of a kernel only loads that kernel's cached machine code.
 """
-from numba.core.registry import cpu_target
-
-cpu_target.target_context.refresh()
+try:
+    from numba.core.registry import cpu_target
+    _refresh = cpu_target.target_context.refresh
+except (ImportError, AttributeError):     # a numba without this internal: the start-up stays lazy
+    _refresh = None
+if _refresh is not None:
+    _refresh()
