@@ -17,7 +17,8 @@ setup(
     packages=find_packages(include=["aeroelastic_components", "aeroelastic_components.*"]),
     package_data={"aeroelastic_components.presets": ["*.json"]},
     install_requires=[
-        "openmdao>=3.30",
+        # tested range: .ci/run runs the whole suite at both ends (floor and newest release)
+        "openmdao>=3.44.0,<=3.45.1",
         "numpy>=1.24",
         "scipy>=1.10",
         # compiled influence-coefficient kernels (DESIGN.md, performance architecture)
