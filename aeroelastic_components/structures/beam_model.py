@@ -55,6 +55,39 @@ def _bincount(index, weights, n):
     return np.bincount(index, weights, minlength=n)
 
 
+def _unique_entries(rows, cols, n_rows, n_cols):
+    """Unique (row, col) pairs sorted column-major, and the position of each input pair among them:
+    the result of ``np.unique(cols * n_rows + rows, return_inverse=True)``.
+
+    Each column's rows are marked in a dense slot range [min row, max row] of that column, so the
+    sort is a scan (a beam's columns span a few dozen rows); a spread-out pattern, whose ranges
+    would not fit in a few times the number of pairs, is sorted instead.
+    """
+    if rows.size == 0:
+        empty = np.zeros(0, dtype=np.int64)
+        return empty, empty, empty.astype(np.intp)
+    lo = np.full(n_cols, n_rows, dtype=np.int64)
+    hi = np.full(n_cols, -1, dtype=np.int64)
+    np.minimum.at(lo, cols, rows)
+    np.maximum.at(hi, cols, rows)
+    start = np.zeros(n_cols + 1, dtype=np.int64)
+    np.cumsum(np.maximum(hi - lo + 1, 0), out=start[1:])
+    if start[-1] > 4 * rows.size + n_cols:
+        uniq, inverse = np.unique(cols * n_rows + rows, return_inverse=True)
+        return (uniq % n_rows).astype(np.int64), (uniq // n_rows).astype(np.int64), inverse
+    offset = start[:-1] - lo                     # slot of (row, col) = offset[col] + row
+    slot = offset[cols]
+    slot += rows
+    taken = np.zeros(start[-1], dtype=bool)
+    taken[slot] = True
+    rank = np.zeros(start[-1] + 1, dtype=np.intp)   # rank[k]: taken slots before slot k
+    np.cumsum(taken, out=rank[1:])
+    ucols = np.repeat(np.arange(n_cols, dtype=np.int64), np.diff(rank[start]))
+    urows = np.flatnonzero(taken)
+    urows -= offset[ucols]
+    return urows, ucols, rank[slot]
+
+
 class SparsePattern:
     """Fixed sparsity of Rop @ raw (+ extra entries), computed once; values by one bincount.
 
@@ -67,8 +100,10 @@ class SparsePattern:
         raw_rows = np.asarray(raw_rows, dtype=np.int64).ravel()
         raw_cols = np.asarray(raw_cols, dtype=np.int64).ravel()
         self.n_rows, self.n_cols, self.n_raw = n_rows, n_cols, raw_rows.size
+        extra_rows = np.asarray(extra_rows, dtype=np.int64).ravel()
+        extra_cols = np.asarray(extra_cols, dtype=np.int64).ravel()
         if rop is None:
-            out_r, src, widx = raw_rows, np.arange(raw_rows.size), np.zeros(raw_rows.size, dtype=np.int64)
+            src_s, src_x, rows_x, w_x = np.arange(raw_rows.size), None, None, None
         else:
             r_out, r_in, r_w = rop
             # rows whose operator entry is the identity alone keep their entries; expand the others
@@ -90,23 +125,29 @@ class SparsePattern:
             src_x = np.repeat(idx_x, rep)
             offset = np.arange(src_x.size) - np.repeat(np.cumsum(rep) - rep, rep)
             pos = start[raw_rows[src_x]] + offset
-            src = np.concatenate([src_s, src_x])
-            out_r = np.concatenate([raw_rows[src_s], r_out[pos]])
-            widx = np.concatenate([np.zeros(src_s.size, dtype=np.int64), r_w[pos]])
-        cols = raw_cols[src]
-        extra_rows = np.asarray(extra_rows, dtype=np.int64).ravel()
-        extra_cols = np.asarray(extra_cols, dtype=np.int64).ravel()
-        out_r = np.concatenate([out_r, extra_rows])
-        cols = np.concatenate([cols, extra_cols])
-        self.src = np.concatenate([src, self.n_raw + np.arange(extra_rows.size)])
-        self.widx = np.concatenate([widx, np.zeros(extra_rows.size, dtype=np.int64)])
-        keys = cols * n_rows + out_r
-        uniq, self.inverse = np.unique(keys, return_inverse=True)
-        self.rows = (uniq % n_rows).astype(np.int64)
-        self.cols = (uniq // n_rows).astype(np.int64)
-        self.nnz = uniq.size
+            rows_x, w_x = r_out[pos], r_w[pos]
+        # entries: the simple ones, the expanded ones, the extra ones (filled in place: no concatenations)
+        n_s = src_s.size
+        n_sx = n_s + (0 if src_x is None else src_x.size)
+        n = n_sx + extra_rows.size
+        self.src = np.empty(n, dtype=np.int64)
+        self.src[:n_s] = src_s
+        self.src[n_sx:] = self.n_raw + np.arange(extra_rows.size)
+        out_r = np.empty(n, dtype=np.int64)
+        np.take(raw_rows, src_s, out=out_r[:n_s])
+        out_r[n_sx:] = extra_rows
+        self.widx = np.zeros(n, dtype=np.int64)
+        if src_x is not None:
+            self.src[n_s:n_sx] = src_x
+            out_r[n_s:n_sx] = rows_x
+            self.widx[n_s:n_sx] = w_x
+        cols = np.empty(n, dtype=np.int64)
+        np.take(raw_cols, self.src[:n_sx], out=cols[:n_sx])
+        cols[n_sx:] = extra_cols
+        self.rows, self.cols, self.inverse = _unique_entries(out_r, cols, n_rows, n_cols)
+        self.nnz = self.rows.size
         self.indptr = np.concatenate([[0], np.cumsum(np.bincount(self.cols, minlength=n_cols))])
-        self._unit_weight = bool(np.all(self.widx == 0))
+        self._unit_weight = not np.any(self.widx)
 
     def values(self, raw_vals, wvec, extra_vals=()):
         """Summed values (nnz,) in the order of ``rows``/``cols``."""
