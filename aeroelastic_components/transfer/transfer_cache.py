@@ -2,6 +2,7 @@
 
 Shared by ``DisplacementTransfer`` and ``LoadTransfer`` (one kernel, no duplicated code).
 """
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,6 +36,7 @@ class TransferCache:
         self._key = None
         self._g = None
         self._deriv = None
+        self._patterns = (None, None, None)     # (g_ref, margin, PartialPatterns) of the last call
         self.n_builds = 0        # also the geometry version: components key their linearisation on it
 
     def _update(self, x_aero0, x_struct0):
@@ -51,6 +53,15 @@ class TransferCache:
         """G (CSR, 3 n_points x 6 n_nodes) at these coordinates."""
         self._update(x_aero0, x_struct0)
         return self._g
+
+    def partial_patterns(self, g_ref, margin):
+        """``partial_patterns`` of this cache's layouts and method, shared by every transfer that
+        asks with the same ``g_ref`` object (or None) and margin."""
+        ref, m, patterns = self._patterns
+        if patterns is None or ref is not g_ref or m != margin:
+            patterns = partial_patterns(self.args[0], self.args[1], self.args[2], g_ref, margin)
+            self._patterns = (g_ref, margin, patterns)
+        return patterns
 
     def derivatives(self, x_aero0, x_struct0):
         """TransferDerivatives at these coordinates."""
@@ -174,25 +185,54 @@ def _check_size(n_entries, what):
 
 
 def partial_patterns(aero_layout, beam_layout, method, g_ref=None, margin=2):
-    """Declared sparsity of every partial of the two transfers.
+    """Declared sparsity of every partial of the two transfers: a read-only mapping with keys
+    ('u_aero', 'u_struct'), ('u_aero', 'x_aero0'), ('u_aero', 'x_struct0'), ('f_struct', 'f_aero'),
+    ('f_struct', 'x_aero0'), ('f_struct', 'x_struct0') -> DeclaredPattern, each built on first use
+    (an analysis declares no coordinate partials and so never builds those)."""
+    return PartialPatterns(aero_layout, beam_layout, method, g_ref, margin)
 
-    Returns dict with keys ('u_aero', 'u_struct'), ('u_aero', 'x_aero0'), ('u_aero', 'x_struct0'),
-    ('f_struct', 'f_aero'), ('f_struct', 'x_aero0'), ('f_struct', 'x_struct0') -> DeclaredPattern.
-    """
-    attach, depend = attachment_windows(aero_layout, beam_layout, method, g_ref, margin)
-    n3p, n6, n3s = 3 * aero_layout.n_points, 6 * beam_layout.n_nodes, 3 * beam_layout.n_nodes
-    _check_size(18 * attach.nnz, "du_aero/du_struct")
-    node_node = (attach.T.astype(float) @ depend.astype(float)) > 0
-    _check_size(18 * node_node.nnz, "df_struct/dx_struct0")
-    out = {}
-    r, c, m = _kron_pattern(attach, (3, 6))
-    out["u_aero", "u_struct"] = DeclaredPattern(r, c, (n3p, n6), "u_aero", "u_struct", m, (3, 6))
-    out["f_struct", "f_aero"] = DeclaredPattern(c, r, (n6, n3p), "f_struct", "f_aero", None, None)
-    for (of, wrt), mask, block, shape in (
-            (("u_aero", "x_aero0"), sp.identity(aero_layout.n_points, dtype=bool, format="csr"), (3, 3), (n3p, n3p)),
-            (("u_aero", "x_struct0"), depend, (3, 3), (n3p, n3s)),
-            (("f_struct", "x_aero0"), attach.T, (6, 3), (n6, n3p)),
-            (("f_struct", "x_struct0"), node_node, (6, 3), (n6, n3s))):
+
+class PartialPatterns(Mapping):
+    """The DeclaredPattern of each transfer partial (see ``partial_patterns``), built lazily."""
+
+    KEYS = (("u_aero", "u_struct"), ("u_aero", "x_aero0"), ("u_aero", "x_struct0"),
+            ("f_struct", "f_aero"), ("f_struct", "x_aero0"), ("f_struct", "x_struct0"))
+
+    def __init__(self, aero_layout, beam_layout, method, g_ref=None, margin=2):
+        self.attach, self.depend = attachment_windows(aero_layout, beam_layout, method, g_ref, margin)
+        _check_size(18 * self.attach.nnz, "du_aero/du_struct")
+        self.n_points, self.n_nodes = aero_layout.n_points, beam_layout.n_nodes
+        self._built = {}
+
+    def __iter__(self):
+        return iter(self.KEYS)
+
+    def __len__(self):
+        return len(self.KEYS)
+
+    def __getitem__(self, key):
+        if key not in self._built:
+            if key not in self.KEYS:
+                raise KeyError(key)
+            self._built[key] = self._build(*key)
+        return self._built[key]
+
+    def _build(self, of, wrt):
+        n3p, n6, n3s = 3 * self.n_points, 6 * self.n_nodes, 3 * self.n_nodes
+        if (of, wrt) == ("f_struct", "f_aero"):      # G^T: the transpose of du_aero/du_struct
+            g = self["u_aero", "u_struct"]
+            return DeclaredPattern(g.cols, g.rows, (n6, n3p), of, wrt, None, None)
+        if (of, wrt) == ("u_aero", "u_struct"):
+            mask, block, shape = self.attach, (3, 6), (n3p, n6)
+        elif (of, wrt) == ("u_aero", "x_aero0"):
+            mask, block, shape = sp.identity(self.n_points, dtype=bool, format="csr"), (3, 3), (n3p, n3p)
+        elif (of, wrt) == ("u_aero", "x_struct0"):
+            mask, block, shape = self.depend, (3, 3), (n3p, n3s)
+        elif (of, wrt) == ("f_struct", "x_aero0"):
+            mask, block, shape = self.attach.T, (6, 3), (n6, n3p)
+        else:
+            mask = (self.attach.T.astype(float) @ self.depend.astype(float)) > 0
+            _check_size(18 * mask.nnz, "df_struct/dx_struct0")
+            block, shape = (6, 3), (n6, n3s)
         r, c, m = _kron_pattern(mask, block)
-        out[of, wrt] = DeclaredPattern(r, c, shape, of, wrt, m, block)
-    return out
+        return DeclaredPattern(r, c, shape, of, wrt, m, block)

@@ -3,9 +3,9 @@ import numpy as np
 import openmdao.api as om
 
 from aeroelastic_components.common.layout import AeroLayout, BeamLayout
-from aeroelastic_components.transfer.transfer_cache import TransferCache, partial_patterns
+from aeroelastic_components.transfer.transfer_cache import TransferCache
 from aeroelastic_components.transfer.transfer_matrix import (
-    METHODS, BeamSplineOptions, check_array, check_layouts, transfer_matrix)
+    METHODS, BeamSplineOptions, check_array, check_layouts)
 
 
 # the transferred quantity of each output: its partial is G (u_aero) or G^T (f_struct)
@@ -50,24 +50,24 @@ class TransferComponent(om.ExplicitComponent):
         xa_ref, xs_ref = self.options["x_aero0_ref"], self.options["x_struct0_ref"]
         if (xa_ref is None) != (xs_ref is None):
             raise ValueError("x_aero0_ref and x_struct0_ref: give both reference coordinate sets or neither")
+        # G at the reference coordinates through the shared cache: the other transfer of the model
+        # and the first run at these coordinates reuse it
+        self._cache = TransferCache.shared(al, bl, self.options["method"], self.options["spline_options"])
         self._g_ref = None
         if xa_ref is not None:
-            self._g_ref = transfer_matrix(check_array(xa_ref, "x_aero0_ref", (al.n_points, 3)),
-                                          check_array(xs_ref, "x_struct0_ref", (bl.n_nodes, 3)),
-                                          al, bl, self.options["method"], self.options["spline_options"])
+            self._g_ref = self._cache.matrix(check_array(xa_ref, "x_aero0_ref", (al.n_points, 3)),
+                                             check_array(xs_ref, "x_struct0_ref", (bl.n_nodes, 3)))
         self.add_input("x_aero0", val=np.zeros((al.n_points, 3)) if xa_ref is None else xa_ref,
                        units="m", desc="jig aero corner points of all surfaces (layout.AeroLayout order)")
         self.add_input("x_struct0", val=np.zeros((bl.n_nodes, 3)) if xs_ref is None else xs_ref,
                        units="m", desc="jig beam nodes (layout.BeamLayout order)")
-        self._cache = TransferCache.shared(al, bl, self.options["method"], self.options["spline_options"])
         self._patterns = None
 
     def _declare(self, of, wrts):
         if not self.options["coordinate_partials"]:
             wrts = [w for w in wrts if w not in ("x_aero0", "x_struct0")]
         if self._patterns is None:
-            self._patterns = partial_patterns(self.options["aero_layout"], self.options["beam_layout"],
-                                              self.options["method"], self._g_ref, self.options["pattern_margin"])
+            self._patterns = self._cache.partial_patterns(self._g_ref, self.options["pattern_margin"])
         for wrt in wrts:
             # as CSR (DeclaredPattern.csr): G or G^T is applied in every sweep of the coupled loop, the
             # coordinate partials once per adjoint solve
