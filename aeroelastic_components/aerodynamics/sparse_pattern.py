@@ -1,6 +1,8 @@
 """Fixed sparsity pattern with duplicate (row, col) entries summed, for OpenMDAO rows/cols partials."""
 import numpy as np
 
+from ..common.sparse_entries import unique_entries
+
 
 class SummedPattern:
     """Unique (rows, cols) of a raw entry list; ``values(raw)`` sums the raw values per unique entry.
@@ -12,11 +14,12 @@ class SummedPattern:
     """
 
     def __init__(self, rows, cols, n_cols):
-        key = np.asarray(rows, dtype=np.int64) * int(n_cols) + np.asarray(cols, dtype=np.int64)
-        uniq, self._inverse = np.unique(key, return_inverse=True)
-        self.rows = uniq // n_cols
-        self.cols = uniq % n_cols
-        self._n = len(uniq)
+        rows = np.asarray(rows, dtype=np.int64).ravel()
+        cols = np.asarray(cols, dtype=np.int64).ravel()
+        n_rows = int(rows.max()) + 1 if rows.size else 0
+        # row-major unique entries (the sorted keys rows * n_cols + cols)
+        self.cols, self.rows, self._inverse = unique_entries(cols, rows, int(n_cols), n_rows)
+        self._n = len(self.rows)
 
     def values(self, raw):
         raw = np.asarray(raw).ravel()

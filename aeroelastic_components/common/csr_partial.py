@@ -18,9 +18,17 @@ class CsrPartial:
         self.rows = np.asarray(rows, dtype=np.int64).ravel()
         self.cols = np.asarray(cols, dtype=np.int64).ravel()
         self.shape = tuple(shape)
+        n = self.rows.size
+        if n and _row_major(self.rows, self.cols, self.shape):
+            # already in CSR order (sorted, no repeats): the CSR structure without a conversion
+            indptr = np.zeros(self.shape[0] + 1, dtype=np.int64)
+            np.cumsum(np.bincount(self.rows, minlength=self.shape[0]), out=indptr[1:])
+            self._index = sp.csr_matrix((np.arange(1, n + 1), self.cols, indptr), shape=self.shape)
+            self._order = None
+            return
         # position (+1) of each stored CSR entry in (rows, cols) order
-        self._index = sp.csr_matrix((np.arange(1, self.rows.size + 1), (self.rows, self.cols)), shape=self.shape)
-        if self._index.nnz != self.rows.size:
+        self._index = sp.csr_matrix((np.arange(1, n + 1), (self.rows, self.cols)), shape=self.shape)
+        if self._index.nnz != n:
             raise ValueError(f"CsrPartial: the sparsity {self.shape} repeats (row, col) entries")
         self._order = self._index.data - 1
 
@@ -31,5 +39,20 @@ class CsrPartial:
     def matrix(self, values=None):
         """The partial as a CSR matrix; ``values`` (nnz,) in (rows, cols) order (None: ones, the
         template to declare with ``declare_partials(of, wrt, val=...)``)."""
-        data = np.ones(self.size) if values is None else np.asarray(values).ravel()[self._order]
+        if values is None:
+            data = np.ones(self.size)
+        elif self._order is None:
+            data = np.array(values).ravel()
+        else:
+            data = np.asarray(values).ravel()[self._order]
         return sp.csr_matrix((data, self._index.indices, self._index.indptr), shape=self.shape)
+
+
+def _row_major(rows, cols, shape):
+    """Whether (rows, cols) lie inside ``shape`` and are strictly increasing in CSR order."""
+    if rows.min() < 0 or rows.max() >= shape[0] or cols.min() < 0 or cols.max() >= shape[1]:
+        return False
+    if rows.size < 2:
+        return True
+    dr = rows[1:] - rows[:-1]
+    return bool(np.all((dr > 0) | ((dr == 0) & (cols[1:] > cols[:-1]))))

@@ -35,6 +35,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import connected_components
 
+from ..common.sparse_entries import unique_entries
 from .beam_element import ElementSet, element_dofs, end_transfer, matvec, rmatvec
 from .section import validate_section
 from .sparse_lu import SparseLU
@@ -53,39 +54,6 @@ def _bincount(index, weights, n):
         return (np.bincount(index, weights.real, minlength=n)
                 + 1j * np.bincount(index, weights.imag, minlength=n))
     return np.bincount(index, weights, minlength=n)
-
-
-def _unique_entries(rows, cols, n_rows, n_cols):
-    """Unique (row, col) pairs sorted column-major, and the position of each input pair among them:
-    the result of ``np.unique(cols * n_rows + rows, return_inverse=True)``.
-
-    Each column's rows are marked in a dense slot range [min row, max row] of that column, so the
-    sort is a scan (a beam's columns span a few dozen rows); a spread-out pattern, whose ranges
-    would not fit in a few times the number of pairs, is sorted instead.
-    """
-    if rows.size == 0:
-        empty = np.zeros(0, dtype=np.int64)
-        return empty, empty, empty.astype(np.intp)
-    lo = np.full(n_cols, n_rows, dtype=np.int64)
-    hi = np.full(n_cols, -1, dtype=np.int64)
-    np.minimum.at(lo, cols, rows)
-    np.maximum.at(hi, cols, rows)
-    start = np.zeros(n_cols + 1, dtype=np.int64)
-    np.cumsum(np.maximum(hi - lo + 1, 0), out=start[1:])
-    if start[-1] > 4 * rows.size + n_cols:
-        uniq, inverse = np.unique(cols * n_rows + rows, return_inverse=True)
-        return (uniq % n_rows).astype(np.int64), (uniq // n_rows).astype(np.int64), inverse
-    offset = start[:-1] - lo                     # slot of (row, col) = offset[col] + row
-    slot = offset[cols]
-    slot += rows
-    taken = np.zeros(start[-1], dtype=bool)
-    taken[slot] = True
-    rank = np.zeros(start[-1] + 1, dtype=np.intp)   # rank[k]: taken slots before slot k
-    np.cumsum(taken, out=rank[1:])
-    ucols = np.repeat(np.arange(n_cols, dtype=np.int64), np.diff(rank[start]))
-    urows = np.flatnonzero(taken)
-    urows -= offset[ucols]
-    return urows, ucols, rank[slot]
 
 
 class SparsePattern:
@@ -144,7 +112,7 @@ class SparsePattern:
         cols = np.empty(n, dtype=np.int64)
         np.take(raw_cols, self.src[:n_sx], out=cols[:n_sx])
         cols[n_sx:] = extra_cols
-        self.rows, self.cols, self.inverse = _unique_entries(out_r, cols, n_rows, n_cols)
+        self.rows, self.cols, self.inverse = unique_entries(out_r, cols, n_rows, n_cols)
         self.nnz = self.rows.size
         self.indptr = np.concatenate([[0], np.cumsum(np.bincount(self.cols, minlength=n_cols))])
         self._unit_weight = not np.any(self.widx)
