@@ -22,8 +22,7 @@ def unique_entries(rows, cols, n_rows, n_cols):
     start = np.zeros(n_cols + 1, dtype=np.int64)
     np.cumsum(np.maximum(hi - lo + 1, 0), out=start[1:])
     if start[-1] > 4 * rows.size + n_cols:
-        uniq, inverse = np.unique(cols * n_rows + rows, return_inverse=True)
-        return (uniq % n_rows).astype(np.int64), (uniq // n_rows).astype(np.int64), inverse
+        return _sorted_entries(rows, cols, n_rows, n_cols)
     offset = start[:-1] - lo                     # slot of (row, col) = offset[col] + row
     slot = offset[cols]
     slot += rows
@@ -35,3 +34,17 @@ def unique_entries(rows, cols, n_rows, n_cols):
     urows = np.flatnonzero(taken)
     urows -= offset[ucols]
     return urows, ucols, rank[slot]
+
+
+def _sorted_entries(rows, cols, n_rows, n_cols):
+    """unique_entries by one stable sort of the keys cols * n_rows + rows (a merge sort, which runs
+    through the already ordered stretches of a pattern built block by block)."""
+    key = cols * n_rows + rows
+    perm = np.argsort(key, kind="stable")
+    key = key[perm]
+    first = np.ones(key.size, dtype=bool)
+    np.not_equal(key[1:], key[:-1], out=first[1:])
+    inverse = np.empty(key.size, dtype=np.intp)
+    inverse[perm] = np.cumsum(first) - 1
+    key = key[first]
+    return key % n_rows, key // n_rows, inverse
