@@ -151,7 +151,8 @@ def attachment_windows(aero_layout, beam_layout, method, g_ref=None, margin=2):
         lo[:], hi[:] = first, last
     else:
         c = sp.coo_matrix(g_ref)
-        point, node = c.row // 3, c.col // 6
+        # int64 like lo and hi: ufunc.at takes its fast loop only for matching dtypes
+        point, node = c.row.astype(np.int64) // 3, c.col.astype(np.int64) // 6
         lo[:] = np.iinfo(int).max
         hi[:] = -1
         np.minimum.at(lo, point, node)
