@@ -54,5 +54,6 @@ def _row_major(rows, cols, shape):
         return False
     if rows.size < 2:
         return True
-    dr = rows[1:] - rows[:-1]
-    return bool(np.all((dr > 0) | ((dr == 0) & (cols[1:] > cols[:-1]))))
+    key = rows * shape[1]                  # < 2**63: scipy's index types bound the shape far below
+    key += cols
+    return bool(np.all(key[1:] > key[:-1]))
