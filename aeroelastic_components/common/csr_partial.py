@@ -54,6 +54,6 @@ def _row_major(rows, cols, shape):
         return False
     if rows.size < 2:
         return True
-    key = rows * shape[1]                  # < 2**63: scipy's index types bound the shape far below
+    key = rows * shape[1]                  # < n_rows n_cols: inside int64 for any OpenMDAO variable sizes
     key += cols
     return bool(np.all(key[1:] > key[:-1]))
