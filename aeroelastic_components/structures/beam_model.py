@@ -35,6 +35,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import connected_components
 
+from ..common.sparse_entries import unique_entries
 from .beam_element import ElementSet, element_dofs, end_transfer, matvec, rmatvec
 from .section import validate_section
 from .sparse_lu import SparseLU
@@ -67,8 +68,10 @@ class SparsePattern:
         raw_rows = np.asarray(raw_rows, dtype=np.int64).ravel()
         raw_cols = np.asarray(raw_cols, dtype=np.int64).ravel()
         self.n_rows, self.n_cols, self.n_raw = n_rows, n_cols, raw_rows.size
+        extra_rows = np.asarray(extra_rows, dtype=np.int64).ravel()
+        extra_cols = np.asarray(extra_cols, dtype=np.int64).ravel()
         if rop is None:
-            out_r, src, widx = raw_rows, np.arange(raw_rows.size), np.zeros(raw_rows.size, dtype=np.int64)
+            src_s, src_x, rows_x, w_x = np.arange(raw_rows.size), None, None, None
         else:
             r_out, r_in, r_w = rop
             # rows whose operator entry is the identity alone keep their entries; expand the others
@@ -90,23 +93,29 @@ class SparsePattern:
             src_x = np.repeat(idx_x, rep)
             offset = np.arange(src_x.size) - np.repeat(np.cumsum(rep) - rep, rep)
             pos = start[raw_rows[src_x]] + offset
-            src = np.concatenate([src_s, src_x])
-            out_r = np.concatenate([raw_rows[src_s], r_out[pos]])
-            widx = np.concatenate([np.zeros(src_s.size, dtype=np.int64), r_w[pos]])
-        cols = raw_cols[src]
-        extra_rows = np.asarray(extra_rows, dtype=np.int64).ravel()
-        extra_cols = np.asarray(extra_cols, dtype=np.int64).ravel()
-        out_r = np.concatenate([out_r, extra_rows])
-        cols = np.concatenate([cols, extra_cols])
-        self.src = np.concatenate([src, self.n_raw + np.arange(extra_rows.size)])
-        self.widx = np.concatenate([widx, np.zeros(extra_rows.size, dtype=np.int64)])
-        keys = cols * n_rows + out_r
-        uniq, self.inverse = np.unique(keys, return_inverse=True)
-        self.rows = (uniq % n_rows).astype(np.int64)
-        self.cols = (uniq // n_rows).astype(np.int64)
-        self.nnz = uniq.size
+            rows_x, w_x = r_out[pos], r_w[pos]
+        # entries: the simple ones, the expanded ones, the extra ones (filled in place: no concatenations)
+        n_s = src_s.size
+        n_sx = n_s + (0 if src_x is None else src_x.size)
+        n = n_sx + extra_rows.size
+        self.src = np.empty(n, dtype=np.int64)
+        self.src[:n_s] = src_s
+        self.src[n_sx:] = self.n_raw + np.arange(extra_rows.size)
+        out_r = np.empty(n, dtype=np.int64)
+        np.take(raw_rows, src_s, out=out_r[:n_s])
+        out_r[n_sx:] = extra_rows
+        self.widx = np.zeros(n, dtype=np.int64)
+        if src_x is not None:
+            self.src[n_s:n_sx] = src_x
+            out_r[n_s:n_sx] = rows_x
+            self.widx[n_s:n_sx] = w_x
+        cols = np.empty(n, dtype=np.int64)
+        np.take(raw_cols, self.src[:n_sx], out=cols[:n_sx])
+        cols[n_sx:] = extra_cols
+        self.rows, self.cols, self.inverse = unique_entries(out_r, cols, n_rows, n_cols)
+        self.nnz = self.rows.size
         self.indptr = np.concatenate([[0], np.cumsum(np.bincount(self.cols, minlength=n_cols))])
-        self._unit_weight = bool(np.all(self.widx == 0))
+        self._unit_weight = not np.any(self.widx)
 
     def values(self, raw_vals, wvec, extra_vals=()):
         """Summed values (nnz,) in the order of ``rows``/``cols``."""
