@@ -349,7 +349,7 @@ class BeamModel:
         if not np.all(np.isfinite(d)) or d.min() <= 1e-13 * d.max():
             raise ValueError("BeamModel: the structural system matrix is singular or numerically singular "
                              f"(|U_ii| min/max = {d.min():.3g}/{d.max():.3g}); check clamp, sections and hinge")
-        return SparseLU(lu)
+        return SparseLU(lu, real_factors=not np.iscomplexobj(K_sys.data))
 
     def solve(self, x_struct0, section, f_struct, hinge_axis=None):
         """Static displacements u_struct (6 n_nodes,) for nodal loads f_struct (6 n_nodes,) N and N*m."""

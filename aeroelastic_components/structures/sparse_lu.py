@@ -19,24 +19,17 @@ class SparseLU:
     b is (n,) or (n, k), real or complex; the result has b's shape.
     """
 
-    def __init__(self, lu):
+    def __init__(self, lu, real_factors=None):
+        """real_factors: whether lu holds real factors (None: read from lu.U, which scipy copies)."""
         self._lu = lu
-        self._real_factors = None           # learnt on the first complex b (reading lu.U to ask costs a copy)
+        self._real_factors = not np.iscomplexobj(lu.U.data) if real_factors is None else bool(real_factors)
 
     def solve(self, b, trans="N"):
         if trans not in ("N", "T"):
             raise ValueError(f"SparseLU.solve: trans must be 'N' or 'T', got {trans!r}")
         b = np.asarray(b)
-        if np.iscomplexobj(b) and self._real_factors is not False:
-            if self._real_factors:
-                return self._by_parts(b, trans)
-            try:
-                x = self._lu.solve(b, trans=trans)
-            except TypeError:               # SuperLU will not cast complex b to its real factors
-                self._real_factors = True
-                return self._by_parts(b, trans)
-            self._real_factors = False
-            return x
+        if self._real_factors and np.iscomplexobj(b):   # SuperLU will not cast complex b to real factors
+            return self._by_parts(b, trans)
         return self._lu.solve(b, trans=trans)
 
     def _by_parts(self, b, trans):
