@@ -78,30 +78,29 @@ def _set_numba(n):
     return previous
 
 
-def apply(policy):
-    """Apply ``policy`` to this process until changed again (what ``build_problem`` does, for
-    a Problem whose runs start in the user's code). Returns the threadpoolctl limiter (its
-    ``restore_original_limits()`` undoes the BLAS part) or None."""
-    limiter = None
+def _apply(policy):
+    """Apply ``policy``; returns (the threadpoolctl limiter or None, numba's previous count or None)."""
+    limiter = previous = None
     if policy.blas is not None:
         from threadpoolctl import threadpool_limits
         limiter = threadpool_limits(limits=policy.blas, user_api="blas")
     if policy.numba is not None:
-        _set_numba(policy.numba)
-    return limiter
+        previous = _set_numba(policy.numba)
+    return limiter, previous
+
+
+def apply(policy):
+    """Apply ``policy`` to this process until changed again (what ``build_problem`` does, for
+    a Problem whose runs start in the user's code). Returns the threadpoolctl limiter (its
+    ``restore_original_limits()`` undoes the BLAS part) or None."""
+    return _apply(policy)[0]
 
 
 @contextmanager
 def limited(policy):
     """Apply ``policy`` inside the ``with`` block and restore the previous counts after it."""
-    limiter = None
-    previous = None
+    limiter, previous = _apply(policy)
     try:
-        if policy.blas is not None:
-            from threadpoolctl import threadpool_limits
-            limiter = threadpool_limits(limits=policy.blas, user_api="blas")
-        if policy.numba is not None:
-            previous = _set_numba(policy.numba)
         yield policy
     finally:
         if previous is not None:
