@@ -82,7 +82,12 @@ def test_no_divergence_with_the_elastic_axis_ahead_of_the_aerodynamic_centre(cho
     assert all(np.min(np.abs(lam_all - lam)) <= 1e-8 * scale for lam in found)
     others = [lam for lam in nonzero(lam_all) if np.min(np.abs(np.asarray(found) - lam)) > 1e-8 * scale]
     assert len(others) == len(nonzero(lam_all)) - len(found)
+    # ordering slack: the dense (LAPACK) and ARPACK eigenvalues of one matrix differ by ~u cond(V) max|lambda|
+    # (u = 1.1e-16, V the eigenvectors; 1e-12 allows cond(V) up to ~1e4); an eigenvalue ARPACK
+    # missed to the right of r_min would sit >= 1e-8 * scale away (the test above), far beyond 1e-12 * scale
     assert all(lam.real <= r_min + 1e-12 * scale for lam in others)
+    # the bound is 1 / r_min or the resolution, recomputed here with a few roundings (gamma_3 ~ 3e-16);
+    # 1e-12 only allows for that
     assert arpack.no_divergence_below >= min(1.0 / max(r_min, 1e-300), 1e9 / scale) * (1 - 1e-12)
 
 
