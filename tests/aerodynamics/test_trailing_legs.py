@@ -240,44 +240,103 @@ def _yaw_lift_change(n_chord, n_span, **options):
     return solve_vlm(lay, x1, ALPHA_RECT, **kw)["CL"] - solve_vlm(lay, x0, ALPHA_RECT, **kw)["CL"]
 
 
+def _remesh_lift_change(n_chord, n_span):
+    """CL change (s_ref fixed) of the remeshed deformed planform: normal force / cos(alpha) = the
+    Kutta-Joukowski lift of streamwise strips (their legs along +x carry no lift; the two differ by the
+    induced velocity at the bound vortices, 0.3 % of the change at 4 x 160)."""
+    lay, x1, x0 = _streamwise_remesh(n_chord, n_span, YAW_TIP)
+    kw = dict(s_ref=B_RECT * C_RECT)
+    return ((solve_vlm(lay, x1, ALPHA_RECT, **kw)["CL"] - solve_vlm(lay, x0, ALPHA_RECT, **kw)["CL"])
+            / np.cos(np.deg2rad(ALPHA_RECT)))
+
+
 def _exact_kinematics_limit():
-    """CL change of the remeshed deformed planform (s_ref fixed), Richardson-extrapolated from 80 and 160
-    strips at order 1 (the strips' observed order; the chordwise count barely matters on streamwise
-    strips: 2 to 16 boxes change it by 1e-6). Normal force / cos(alpha) = the Kutta-Joukowski lift of
-    streamwise strips (their legs along +x carry no lift)."""
-    d = []
-    for ns in (80, 160):
-        lay, x1, x0 = _streamwise_remesh(4, ns, YAW_TIP)
-        kw = dict(s_ref=B_RECT * C_RECT)
-        d.append((solve_vlm(lay, x1, ALPHA_RECT, **kw)["CL"] - solve_vlm(lay, x0, ALPHA_RECT, **kw)["CL"])
-                 / np.cos(np.deg2rad(ALPHA_RECT)))
-    return 2.0 * d[1] - d[0]
+    """The limit exact kinematics predicts: the CL change of the deformed planform itself. The in-plane
+    yaw leaves the planform's interior unchanged to O(rz^2) (each streamwise chord is still 1 m long);
+    it rakes the tip chord, so the leading edge ends at y = b - 0.35 c rz_tip and the trailing edge at
+    b + 0.65 c rz_tip. Remeshed on streamwise strips (4 chordwise boxes), where every lattice option
+    agrees, 160 / 320 / 640 strips. Returns (limit, its error estimate, the strips' observed order):
+    Richardson at order 1 (the strips' order: the kink of the leading edge where the raked tip
+    begins falls between strips) from 320 and 640 strips; its error estimate is its distance to the
+    160 / 320 extrapolation plus the chordwise count's effect (4 -> 8 boxes at 160 strips)."""
+    d = [_remesh_lift_change(4, ns) for ns in (160, 320, 640)]
+    order = np.log2((d[1] - d[0]) / (d[2] - d[1]))
+    limit = 2.0 * d[2] - d[1]
+    error = abs(limit - (2.0 * d[1] - d[0])) + abs(_remesh_lift_change(8, 160) - d[0])
+    return limit, error, order
+
+
+def _square_root_fit(ns_chord, values):
+    """Coefficients (L, a, b) of S(h) = L + a h^(1/2) + b h through three (h = 1 / n_chord, S) points."""
+    h = 1.0 / np.asarray(ns_chord, float)
+    return np.linalg.solve(np.stack([np.ones(3), np.sqrt(h), h], axis=1), np.asarray(values))
 
 
 def test_lift_change_of_an_in_plane_yaw_converges_as_the_boxes_narrow():
     """In-plane yaw rz = 0.05 y / b of the 10 m x 1 m rectangle, alpha 5 deg, 4 chordwise boxes, 10 to 80
     spanwise. Legs along the boxes with Kutta-Joukowski forces (bound vortices and the yawed legs): the
     CL change converges (each refinement moves it less); straight +x legs (Nastran's, normal force):
-    it grows as the boxes narrow (the discretisation artefact of issue 22), to > 10x the converged one."""
+    it grows as the boxes narrow (the discretisation artefact of issue 22), to > 10x the converged one.
+    Legs along the boxes with the normal force converge too, but to the wrong sign: the normal force
+    2 q Gamma w n drops the lift of the chordwise vortex lines along the yawed chords (rho V x Gamma l
+    has the z-component rho V Gamma l sin rz there), which on a yawed lattice is bound vorticity."""
     boxes = [_yaw_lift_change(4, ns, force="kutta_joukowski") for ns in (10, 20, 40, 80)]
     straight = [_yaw_lift_change(4, ns, legs="straight") for ns in (10, 20, 40, 80)]
+    normal = _yaw_lift_change(4, 80)
     steps = np.abs(np.diff(boxes))
-    print("\nyaw CL change, 4 x (10, 20, 40, 80): legs along boxes + KJ", boxes, "straight legs", straight)
+    print("\nyaw CL change, 4 x (10, 20, 40, 80): legs along boxes + KJ", boxes, "straight legs", straight,
+          "legs along boxes + normal force (4 x 80)", normal)
     assert steps[2] < steps[1] < steps[0] and steps[2] < 0.02 * abs(boxes[-1]), steps
     assert np.all(np.diff(np.abs(straight)) > 0) and abs(straight[-1]) > 10 * abs(boxes[-1])
+    assert boxes[-1] > 0 > normal
 
 
-def test_yawed_boxes_approach_the_exact_kinematics_limit_as_both_directions_refine():
-    """The converged CL change of the yawed boxes against that of the deformed planform remeshed on
-    streamwise strips (_exact_kinematics_limit, the limit exact kinematics predicts). At a fixed
-    chordwise count the yawed lattice converges to its own semi-discrete limit (its chordwise vortex
-    lines run along the yawed chords); that gap is a chordwise discretisation error: it must fall as
-    chordwise and spanwise boxes are refined together (observed: 39 %, 30 %, 22 %, 16 % at 2 x 10 ...
-    16 x 80)."""
-    exact = _exact_kinematics_limit()
-    gaps = [abs(_yaw_lift_change(nc, ns, force="kutta_joukowski") / exact - 1.0) for nc, ns in ((2, 10), (4, 20), (8, 40))]
-    print(f"\nexact-kinematics CL change {exact:.6e}; relative gaps of the yawed boxes {gaps}")
-    assert exact > 0 and gaps[2] < gaps[1] < gaps[0] < 0.5, gaps
+def test_yawed_boxes_converge_to_the_exact_kinematics_limit_at_the_square_root_rate():
+    """The yawed boxes' CL change against the exact-kinematics limit (_exact_kinematics_limit).
+
+    At a fixed chordwise count n the yawed lattice converges spanwise to its own semi-discrete limit
+    S(n) (test above; here 40 n spanwise boxes: 20 n instead moves the extrapolation below by 1e-7,
+    0.01 %). The gap S(n) - limit is a chordwise discretisation error: the loading's x^(-1/2)
+    leading-edge singularity, lumped into bound vortices a box apart, is weighted by the span of the
+    legs that carry each vortex's shed part along its yawed chord to the trailing edge (the 1/4 - 3/4
+    rule makes the flat plate's lift and moment exact, not this weight; our reading, which the fit
+    below bears out), so S(n) = limit + a n^(-1/2) + b n^(-1) + ...: one chordwise box gives the whole
+    trailing-edge stretch (the wake's span 0.65 c rz_tip longer), many give the planform's own
+    effective span. Observed three-level order ~0.4 (a square-root leading term with b / a = -0.17,
+    pre-asymptotic), so a first-order Richardson extrapolation lands 10 % off; the fit through n = 2,
+    4, 8 must (i) reproduce n = 1 to less than half its O(1/n) term there (the expansion holds) and
+    (ii) reach the limit within the sum of the error estimates: the change from the fit through n =
+    1, 2, 4 (the truncation of the expansion) and the limit's own estimate."""
+    exact, exact_error, strip_order = _exact_kinematics_limit()
+    S = {nc: _yaw_lift_change(nc, 40 * nc, force="kutta_joukowski") for nc in (1, 2, 4, 8)}
+    L124, _, _ = _square_root_fit((1, 2, 4), [S[1], S[2], S[4]])
+    L, a, b = _square_root_fit((2, 4, 8), [S[2], S[4], S[8]])
+    orders = [np.log2((S[m] - S[m // 2]) / (S[2 * m] - S[m])) for m in (2, 4)]
+    tol = abs(L124 - L) + exact_error
+    first_order = 2.0 * S[8] - S[4]
+    print(f"\nexact-kinematics CL change {exact:.6e} +- {exact_error:.1e} (strips' order {strip_order:.2f})")
+    print("  n chord x span   S(n)          gap to the limit")
+    for nc, v in S.items():
+        print(f"  {nc:3d} x {40 * nc:4d}   {v:.6e}  {v / exact - 1:+.2%}")
+    print(f"  observed orders (1, 2, 4) {orders[0]:.3f}, (2, 4, 8) {orders[1]:.3f}; fit L + a h^1/2 + b h through "
+          f"n = 2, 4, 8: L {L:.6e} ({L / exact - 1:+.3%}), a {a:.3e}, b {b:.3e}; through 1, 2, 4: {L124:.6e}; "
+          f"tolerance {tol:.2e} ({tol / exact:.2%}); first-order Richardson {first_order:.6e} ({first_order / exact - 1:+.1%})")
+    assert 0.75 < strip_order < 1.5, strip_order               # order 1 of the limit's extrapolation holds
+    assert abs(L + a + b - S[1]) < 0.5 * abs(b), (L + a + b, S[1])
+    assert abs(L - exact) <= tol, (L, exact, tol)
+    assert abs(first_order - exact) > 5 * tol                  # the order matters: h, not h^1/2, fails
+
+
+@pytest.mark.slow
+def test_square_root_fit_predicts_sixteen_chordwise_boxes():
+    """The fit through n = 2, 4, 8 (test above) against S(16) at 16 x 320 boxes (5120): within the last
+    spanwise step 16 x 160 -> 16 x 320 (the spanwise error left at 320, which converges at order > 1)."""
+    S = [_yaw_lift_change(nc, 40 * nc, force="kutta_joukowski") for nc in (2, 4, 8)]
+    L, a, b = _square_root_fit((2, 4, 8), S)
+    s160, s320 = (_yaw_lift_change(16, ns, force="kutta_joukowski") for ns in (160, 320))
+    predicted = L + a / 4.0 + b / 16.0
+    print(f"\nS(16) predicted {predicted:.6e}, 16 x 160 {s160:.6e}, 16 x 320 {s320:.6e}")
+    assert abs(predicted - s320) <= abs(s320 - s160)
 
 
 def test_free_stream_wake_solver_gives_the_alpha_partial_without_geometry_partials():
