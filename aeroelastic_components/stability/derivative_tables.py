@@ -50,21 +50,31 @@ class DerivativeTables:
         return "\n".join(lines)
 
 
-def derivative_tables(model, q, acceleration_unit=1.0):
-    """``DerivativeTables`` of a StaticTrimModel at dynamic pressure q (the model's pressure unit)."""
+def table_arrays(model, q, acceleration_unit=1.0, q_derivative=False):
+    """The three tables of a StaticTrimModel at q as arrays (n_coefficients, n_variables + 1): {kind: array
+    or None}, rows ``model.coefficient_names()``, columns ``model.variables`` + ('INTERCEPT',); with
+    q_derivative also {kind: d array / dq} (rigid: zeros, it does not depend on q).
+
+    d/dq (the module docstring's formulas differentiated; S = A - q X, X = C_l K_ll^-1 B_l):
+        S Gamma = R             ->  dGamma = S^-1 X Gamma           (``respond`` on the loads B Gamma)
+        J = D^T (q B Gamma + L) ->  dJ = D^T (B Gamma + q B dGamma)
+        J_aa da = -J            ->  d(da) = -J_aa^-1 (dJ + dJ_aa da)
+    """
     q = check_q(q)
     if not (np.isfinite(acceleration_unit) and acceleration_unit > 0):
         raise ValueError(f"acceleration_unit must be a finite number > 0 (model length/time^2), got "
                          f"{acceleration_unit!r}")
     gamma_e, _, gamma_r = model.columns(q)
-    names = model.coefficient_names()
-    rows = model.coefficient_rows()[[COEFFICIENTS.index(n) for n in names]]
-    labels = model.variables + ("INTERCEPT",)
+    rows = model.coefficient_rows()[[COEFFICIENTS.index(n) for n in model.coefficient_names()]]
     ia = [model.variables.index(a) for a in model.accelerations]
     rigid = rows @ gamma_r
     rigid[:, ia] = 0.0                                  # no aero without deformation
     restrained = rows @ gamma_e
     out = {"rigid": rigid, "elastic_restrained": restrained, "elastic_unrestrained": None}
+    if q_derivative:
+        d_gamma = model.respond(q, np.zeros_like(gamma_e), model.B @ gamma_e)[0]
+        d_restrained = rows @ d_gamma
+        d_out = {"rigid": np.zeros_like(rigid), "elastic_restrained": d_restrained, "elastic_unrestrained": None}
     if model.n_r:
         J = model.rigid_body_equations(q, gamma_e)
         Jaa = J[:, ia]
@@ -76,8 +86,26 @@ def derivative_tables(model, q, acceleration_unit=1.0):
         unrestrained = restrained + restrained[:, ia] @ da
         unrestrained[:, ia] = 0.0
         out["elastic_unrestrained"] = unrestrained
-    scale = np.ones(len(labels))
+        if q_derivative:
+            dJ = model.D_sup.T @ (model.B @ (gamma_e + q * d_gamma))
+            d_da = -np.linalg.solve(Jaa, dJ + dJ[:, ia] @ da)
+            d_unrestrained = d_restrained + d_restrained[:, ia] @ da + restrained[:, ia] @ d_da
+            d_unrestrained[:, ia] = 0.0
+            d_out["elastic_unrestrained"] = d_unrestrained
+    scale = np.ones(len(model.variables) + 1)
     scale[ia] = acceleration_unit
-    tables = {k: None if v is None else {n: {lab: float(v[i, j] * scale[j]) for j, lab in enumerate(labels)}
+    out = {k: None if v is None else v * scale for k, v in out.items()}
+    if not q_derivative:
+        return out
+    return out, {k: None if v is None else v * scale for k, v in d_out.items()}
+
+
+def derivative_tables(model, q, acceleration_unit=1.0):
+    """``DerivativeTables`` of a StaticTrimModel at dynamic pressure q (the model's pressure unit)."""
+    q = check_q(q)
+    out = table_arrays(model, q, acceleration_unit)
+    names = model.coefficient_names()
+    labels = model.variables + ("INTERCEPT",)
+    tables = {k: None if v is None else {n: {lab: float(v[i, j]) for j, lab in enumerate(labels)}
                                          for i, n in enumerate(names)} for k, v in out.items()}
     return DerivativeTables(q=q, mach=model.mach, tables=tables)

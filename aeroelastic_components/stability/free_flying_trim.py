@@ -498,6 +498,25 @@ class StaticTrimModel:
         qfull[self.l_q] = self._K_lu.solve(q * (self.B_l @ gamma) + L_l)
         return gamma, qfull
 
+    def respond_adjoint(self, q, G_bar, Q_bar):
+        """Transpose of ``respond``'s linear map (W, L) -> (Gamma, q): for seeds G_bar (n_b, m) on Gamma
+        and Q_bar (n_q, m) on q (rows outside the l-set ignored), W_bar (n_b, m) and L_bar (n_q, m,
+        zero outside the l-set) with <G_bar, Gamma> + <Q_bar, q> = <W_bar, W> + <L_bar, L> for every
+        (W, L):  W_bar = S^-T (G_bar + q B_l^T K_ll^-T Q_bar_l),  L_bar_l = K_ll^-T (Q_bar_l + C_l^T W_bar),
+        S = A - q C_l K_ll^-1 B_l (the same factors as ``respond``; S^T by GMRES above dense_below)."""
+        G_bar = np.asarray(G_bar, dtype=float).reshape(self.n_boxes, -1)
+        Qb_l = np.asarray(Q_bar, dtype=float).reshape(self.frame.n_q, -1)[self.l_q]
+        rhs = G_bar + q * (self.B_l.T @ self._K_lu.solve(Qb_l, trans="T"))
+        lu = self._aeroelastic_lu(q)
+        if lu is not None:
+            w_bar = sla.lu_solve(lu, rhs, trans=1, check_finite=False)
+        else:
+            w_bar = np.column_stack([sla.lu_solve(self._A_lu, self._gmres(q, rhs[:, j], transposed=True), trans=1,
+                                                  check_finite=False) for j in range(rhs.shape[1])])
+        l_bar = np.zeros((self.frame.n_q, rhs.shape[1]))
+        l_bar[self.l_q] = self._K_lu.solve(Qb_l + self.C_l.T @ w_bar, trans="T")
+        return w_bar, l_bar
+
     def columns(self, q):
         """Per column (variables + constant): elastic Gamma (n_b, m+1), q (n_q, m+1), rigid Gamma; cached."""
         if q not in self._cache:
@@ -505,8 +524,13 @@ class StaticTrimModel:
             self._cache = {q: (gamma, qfull, sla.lu_solve(self._A_lu, self.W, check_finite=False))}
         return self._cache[q]
 
-    def _gmres(self, q, b):
+    def _gmres(self, q, b, transposed=False):
+        """x with (I - q A^-1 C_l K^-1 B_l) x = b (S x = A b), or transposed: (I - q B_l^T K^-T C_l^T A^-T) z = b
+        (S^T A^-T z = b); the same spectrum, so the same iteration counts."""
         def mv(x):
+            if transposed:
+                return x - q * (self.B_l.T @ self._K_lu.solve(self.C_l.T @ sla.lu_solve(self._A_lu, x, trans=1,
+                                                                                        check_finite=False), trans="T"))
             return x - q * sla.lu_solve(self._A_lu, self.C_l @ self._K_lu.solve(self.B_l @ x), check_finite=False)
         op = spla.LinearOperator((self.n_boxes,) * 2, matvec=mv, dtype=float)
         x, info = spla.gmres(op, b, rtol=1e-13, atol=0.0, restart=200, maxiter=20)

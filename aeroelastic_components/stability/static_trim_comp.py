@@ -11,13 +11,12 @@ hinge_moments = q H gamma (one per control).
 
 with x = [fixed inputs, x_free, 1] in the model's variable order. Inputs: q, each fixed trim variable
 (a scalar input of its label), incidence (n_b,) rad. Partials analytic (exact: the residuals are
-bilinear in q and gamma); solve_nonlinear is the kernel's direct trim, solve_linear a sparse LU of the
-assembled Jacobian (test-sized models; the kernel's box-space solve is the large-model path).
+bilinear in q and gamma); solve_nonlinear is the kernel's direct trim, solve_linear block elimination
+on the kernel's own factors (``StaticTrim.solve_linear``), so a right-hand side costs one box-space
+solve (a back-substitution, or GMRES on the AIC LU above the kernel's dense_below) and two K_ll ones.
 """
 import numpy as np
 import openmdao.api as om
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from aeroelastic_components.stability.free_flying_trim import COEFFICIENTS, StaticTrimModel
 
@@ -116,40 +115,45 @@ class StaticTrim(om.ImplicitComponent):
         if m.n_r:
             partials["x_free", "gamma"] = q * self._DB
             partials["x_free", "q"] = (self._DB @ g)[:, None]
-        self._jac = self._assemble(q)
-
-    def _assemble(self, q):
-        """LU of the state Jacobian (sparse) in output order [gamma, u_l, x_free]."""
-        m = self.options["model"]
-        blocks = [[sp.csr_matrix(m.A), -m.C_l, sp.csr_matrix(-m.W[:, self._jf])],
-                  [-q * m.B_l, self._Kll, sp.csr_matrix(-m.L[m.l_q][:, self._jf])],
-                  [sp.csr_matrix(q * self._DB), None, sp.csr_matrix(m.D_sup.T @ m.L[:, self._jf])]]
-        if m.n_r == 0:
-            blocks = [row[:2] for row in blocks[:2]]
-        return spla.splu(sp.bmat(blocks, format="csc"))
+        gamma_e, qcols, _ = m.columns(q)                   # the kernel's restrained columns (cached per q)
+        self._lin = (q, gamma_e[:, self._jf], qcols[m.l_q][:, self._jf],
+                     m.rigid_body_equations(q, gamma_e)[:, self._jf])
 
     def solve_linear(self, d_outputs, d_residuals, mode):
-        names = [n for n in ("gamma", "u_l", "x_free") if self._var_size(n)]
-        if mode == "fwd":
-            rhs = np.concatenate([d_residuals[n] for n in names])
-            sol = self._jac.solve(rhs)
-            k = 0
-            for n in names:
-                s = self._var_size(n)
-                d_outputs[n] = sol[k:k + s]
-                k += s
-        else:
-            rhs = np.concatenate([d_outputs[n] for n in names])
-            sol = self._jac.solve(rhs, trans="T")
-            k = 0
-            for n in names:
-                s = self._var_size(n)
-                d_residuals[n] = sol[k:k + s]
-                k += s
+        """The state Jacobian solved by block elimination on the kernel's factors (``respond`` /
+        ``respond_adjoint``: the AIC LU, the K_ll LU, the aeroelastic LU or GMRES), per right-hand side:
 
-    def _var_size(self, name):
+            fwd: (G0, U0) = respond(r_gamma, r_u);  J_f dx = r_x - q D^T B G0;  (dgamma, du) = (G0, U0) + (G_f, U_f) dx
+            rev: its transpose, x_bar = J_f^-T (s_x + G_f^T s_gamma + U_f^T s_u) on d_residuals["x_free"],
+                 (d_residuals["gamma"], d_residuals["u_l"]) = respond_adjoint(s_gamma - q (D^T B)^T x_bar, s_u)
+
+        with (G_f, U_f) the restrained columns of the free variables and J_f = D^T (q B G_f + L_f) the
+        reduced trim Jacobian (module docstring of free_flying_trim)."""
         m = self.options["model"]
-        return {"gamma": m.n_boxes, "u_l": m.l_q.size, "x_free": m.n_r}[name]
+        q, G_f, U_f, J_f = self._lin
+        lq = m.l_q
+        if mode == "fwd":
+            r_u = np.zeros(m.frame.n_q)
+            r_u[lq] = d_residuals["u_l"]
+            g0, u0 = m.respond(q, d_residuals["gamma"], r_u)
+            g0, u0 = g0[:, 0], u0[lq, 0]
+            if m.n_r:
+                dx = np.linalg.solve(J_f, d_residuals["x_free"] - q * (self._DB @ g0))
+                g0, u0 = g0 + G_f @ dx, u0 + U_f @ dx
+                d_outputs["x_free"] = dx
+            d_outputs["gamma"] = g0
+            d_outputs["u_l"] = u0
+        else:
+            s_g, s_u = d_outputs["gamma"], d_outputs["u_l"]
+            if m.n_r:
+                x_bar = np.linalg.solve(J_f.T, d_outputs["x_free"] + G_f.T @ s_g + U_f.T @ s_u)
+                s_g = s_g - q * (self._DB.T @ x_bar)
+                d_residuals["x_free"] = x_bar
+            q_bar = np.zeros(m.frame.n_q)
+            q_bar[lq] = s_u
+            w_bar, l_bar = m.respond_adjoint(q, s_g, q_bar)
+            d_residuals["gamma"] = w_bar[:, 0]
+            d_residuals["u_l"] = l_bar[lq, 0]
 
 
 class TrimFunctionals(om.ExplicitComponent):

@@ -33,3 +33,27 @@ def small_atr(cant=0.0, winglet=True, nc=4, ns=12, hinge_stiffness=np.inf, secti
     mesh = BeamMesh(wing_elements=24, winglet_elements=6 if winglet else None)
     return ModelDefinition(wing=wing, winglet=wl, beam_mesh=mesh, section=section, hinge_stiffness=hinge_stiffness,
                            solver=CouplingOptions(coupling="linear", linear_solver="direct"), **kw)
+
+
+def clamped_straight_wing_trim():
+    """The straight wing above (8 m semi-span, e.a. 0.15 c aft of the quarter chord, G J = 2e5 N m^2, 8 x 2
+    boxes) as a clamped StaticTrimModel (no SUPORT: restrained only) beside its clamped-wing SOL 144
+    operators. Returns (model, StaticAeroelasticOperators, q = 0.3 q_div)."""
+    from aeroelastic_components.stability.free_flying_trim import AeroReference, Spline, StaticTrimModel
+    from aeroelastic_components.stability.static_aeroelastic import StaticAeroelasticOperators, beam_sections
+    from aeroelastic_components.structures.frame_graph import BeamChain, Constraint, FrameGraph
+    from aeroelastic_components.structures.frame_model import FrameModel
+    defn = straight_wing(8.0, 1.0, 0.15, gj=2.0e5, n_span=8, chordwise_boxes=2)
+    ops = StaticAeroelasticOperators(defn, mach=0.3)
+    geo = ops.folding_wing
+    q = 0.3 * ops.divergence(mode_shape=False).q_div
+    xs = ops.x_struct0
+    ids = tuple(range(1, len(xs) + 1))
+    graph = FrameGraph(ids, xs, [BeamChain("wing", ids, beam_sections(defn, geo), defn.material, (1.0, 0.0, 0.0))],
+                       spcs=[Constraint(ids[0], "123456")])
+    boxes = tuple(range(geo.aero_layout.n_boxes))
+    model = StaticTrimModel(FrameModel(graph), geo.aero_layout, ops.x_aero0,
+                            [Spline("wing", boxes, ids, method=defn.solver.transfer)], 0.3,
+                            AeroReference(1.0, 16.0, ops.s_ref), symmetric=True, legs=defn.solver.legs,
+                            wake=defn.solver.wake)
+    return model, ops, q

@@ -5,11 +5,9 @@ import numpy as np
 import pytest
 
 from aeroelastic_components.aerodynamics.lattice import solve_vlm
-from aeroelastic_components.stability.free_flying_trim import (ACCELERATIONS, AeroReference, Spline,
-                                                               StaticTrimModel)
-from aeroelastic_components.structures.frame_graph import BeamChain, Constraint, FrameGraph
-from aeroelastic_components.structures.frame_model import FrameModel
+from aeroelastic_components.stability.free_flying_trim import ACCELERATIONS, Spline, StaticTrimModel
 from aeroelastic_components.app.stick_aircraft import REFERENCE, SURFACES, aircraft
+from tests.stability.static_aeroelastic_models import clamped_straight_wing_trim
 
 G = 9.81
 Q = 1.0e4
@@ -231,22 +229,7 @@ def test_restrained_clamped_wing_matches_sol144_operators():
     144 operators (``StaticAeroelasticOperators.lift_slope``) on the same lattice, beam and spline, to 1e-9
     (the same linear algebra in another order: the condition of I - q M at q / q_div ~ 0.3, ~10, times
     the round-off of the solves)."""
-    from aeroelastic_components.stability.static_aeroelastic import StaticAeroelasticOperators, beam_sections
-    from tests.stability.static_aeroelastic_models import straight_wing
-    defn = straight_wing(8.0, 1.0, 0.15, gj=2.0e5, n_span=8, chordwise_boxes=2)
-    ops = StaticAeroelasticOperators(defn, mach=0.3)
-    geo = ops.folding_wing
-    q = 0.3 * ops.divergence(mode_shape=False).q_div
-    xs = ops.x_struct0
-    ids = tuple(range(1, len(xs) + 1))
-    sec = beam_sections(defn, geo)
-    graph = FrameGraph(ids, xs, [BeamChain("wing", ids, sec, defn.material, (1.0, 0.0, 0.0))],
-                       spcs=[Constraint(ids[0], "123456")])
-    boxes = tuple(range(geo.aero_layout.n_boxes))
-    model = StaticTrimModel(FrameModel(graph), geo.aero_layout, ops.x_aero0,
-                            [Spline("wing", boxes, ids, method=defn.solver.transfer)], 0.3,
-                            AeroReference(1.0, 16.0, ops.s_ref), symmetric=True, legs=defn.solver.legs,
-                            wake=defn.solver.wake)
+    model, ops, q = clamped_straight_wing_trim()
     assert model.n_r == 0
     t = model.derivatives(q).tables
     assert t["elastic_unrestrained"] is None
