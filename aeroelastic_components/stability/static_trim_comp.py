@@ -10,8 +10,8 @@ and ``TrimFunctionals`` (explicit): coefficients = C gamma (CX, CZ, CMY; full sp
 hinge_moments = q H gamma (one per control).
 
 with x = [fixed inputs, x_free, 1] in the model's variable order. Inputs: q, each fixed trim variable
-(a scalar input of its label), incidence (n_b,) rad. Partials analytic (exact: the residuals are
-bilinear in q and gamma); solve_nonlinear is the kernel's direct trim, solve_linear block elimination
+(a scalar input of its label), incidence (n_b,) rad. Partials analytic and matrix free
+(``StaticTrim.apply_linear``; exact: the residuals are bilinear in q and gamma); solve_nonlinear is the kernel's direct trim, solve_linear block elimination
 on the kernel's own factors (``StaticTrim.solve_linear``), so a right-hand side costs one box-space
 solve (a back-substitution, or GMRES on the AIC LU above the kernel's dense_below) and two K_ll ones.
 """
@@ -47,35 +47,8 @@ class StaticTrim(om.ImplicitComponent):
             self.add_output("x_free", shape=m.n_r, desc="free trim variables")
         self._DB = np.asarray((m.B.T @ m.D_sup).T)                          # D^T B (n_r, n_b)
         self._Kll = m.frame.K_qq[m.l_q][:, m.l_q].tocsr()
-        self._K = self._Kll.tocoo()
-        self._Bl = m.B_l.tocoo()
-        self._Cl = m.C_l.tocoo()
-
-    def setup_partials(self):
-        m = self.options["model"]
-        ar = np.arange(m.n_boxes)
-        self.declare_partials("gamma", "gamma")
-        self.declare_partials("gamma", "u_l", rows=self._Cl.row, cols=self._Cl.col, val=-self._Cl.data)
-        self.declare_partials("gamma", "incidence", rows=ar, cols=ar, val=1.0)
-        self.declare_partials("u_l", "u_l", rows=self._K.row, cols=self._K.col, val=self._K.data)
-        self.declare_partials("u_l", "gamma", rows=self._Bl.row, cols=self._Bl.col)
-        self.declare_partials("u_l", "q")
-        for v, j in zip(self._fixed, self._jx):
-            self._constant("gamma", v, -m.W[:, j:j + 1])
-            self._constant("u_l", v, -m.L[m.l_q, j:j + 1])
-        if m.n_r:
-            self._constant("gamma", "x_free", -m.W[:, self._jf])
-            self._constant("u_l", "x_free", -m.L[m.l_q][:, self._jf])
-            self.declare_partials("x_free", "gamma")
-            self.declare_partials("x_free", "q")
-            self._constant("x_free", "x_free", m.D_sup.T @ m.L[:, self._jf])
-            for v, j in zip(self._fixed, self._jx):
-                self._constant("x_free", v, m.D_sup.T @ m.L[:, j:j + 1])
-
-    def _constant(self, of, wrt, val):
-        """Declare a constant partial unless it is exactly zero (OpenMDAO warns on declared zeros)."""
-        if np.any(val != 0.0):
-            self.declare_partials(of, wrt, val=val)
+        self._Ll = m.L[m.l_q]                                               # (n_l, n_var + 1)
+        self._DL = m.D_sup.T @ m.L                                          # D^T L (n_r, n_var + 1)
 
     def _x(self, inputs, outputs):
         m = self.options["model"]
@@ -106,16 +79,65 @@ class StaticTrim(om.ImplicitComponent):
         if m.n_r:
             outputs["x_free"] = [res.values[v] for v in self.options["free"]]
 
-    def linearize(self, inputs, outputs, partials):
+    def apply_linear(self, inputs, outputs, d_inputs, d_outputs, d_residuals, mode):
+        """Jacobian-vector products of the residuals (matrix free: OpenMDAO then keeps every state
+        dependent on every input in its relevance graph, as the coupled residuals make them; with declared
+        partials it would link only the pairs declared, and drop e.g. the incidence -> x_free path).
+
+            dR_gamma = A dgamma - C_l du_l - W_f dx_free - W_v dv + d incidence
+            dR_u     = K_ll du_l - q B_l dgamma - dq B_l gamma - L_lf dx_free - L_lv dv
+            dR_x     = q D^T B dgamma + dq D^T B gamma + D^T L_f dx_free + D^T L_v dv
+
+        (v: the fixed trim-variable inputs, f: the free ones)."""
         m = self.options["model"]
         q, g = inputs["q"][0], outputs["gamma"]
-        partials["gamma", "gamma"] = m.A
-        partials["u_l", "gamma"] = -q * self._Bl.data
-        partials["u_l", "q"] = -(m.B_l @ g)[:, None]
-        if m.n_r:
-            partials["x_free", "gamma"] = q * self._DB
-            partials["x_free", "q"] = (self._DB @ g)[:, None]
-        gamma_e, qcols, _ = m.columns(q)                   # the kernel's restrained columns (cached per q)
+        jf, n_r = self._jf, m.n_r
+        B_g, DB_g = m.B_l @ g, self._DB @ g
+        fixed = [(v, j) for v, j in zip(self._fixed, self._jx) if v in d_inputs]
+        if mode == "fwd":
+            dg, du = d_outputs["gamma"], d_outputs["u_l"]
+            r_g = m.A @ dg - m.C_l @ du
+            r_u = self._Kll @ du - q * (m.B_l @ dg)
+            r_x = q * (self._DB @ dg) if n_r else None
+            if n_r:
+                dx = d_outputs["x_free"]
+                r_g -= m.W[:, jf] @ dx
+                r_u -= self._Ll[:, jf] @ dx
+                r_x += self._DL[:, jf] @ dx
+            if "incidence" in d_inputs:
+                r_g += d_inputs["incidence"]
+            if "q" in d_inputs:
+                r_u -= d_inputs["q"][0] * B_g
+                if n_r:
+                    r_x += d_inputs["q"][0] * DB_g
+            for v, j in fixed:
+                r_g -= m.W[:, j] * d_inputs[v][0]
+                r_u -= self._Ll[:, j] * d_inputs[v][0]
+                if n_r:
+                    r_x += self._DL[:, j] * d_inputs[v][0]
+            d_residuals["gamma"] += r_g
+            d_residuals["u_l"] += r_u
+            if n_r:
+                d_residuals["x_free"] += r_x
+        else:
+            r_g, r_u = d_residuals["gamma"], d_residuals["u_l"]
+            r_x = d_residuals["x_free"] if n_r else np.zeros(0)
+            d_outputs["gamma"] += m.A.T @ r_g - q * (m.B_l.T @ r_u) + q * (self._DB.T @ r_x)
+            d_outputs["u_l"] += self._Kll.T @ r_u - m.C_l.T @ r_g
+            if n_r:
+                d_outputs["x_free"] += -m.W[:, jf].T @ r_g - self._Ll[:, jf].T @ r_u + self._DL[:, jf].T @ r_x
+            if "incidence" in d_inputs:
+                d_inputs["incidence"] += r_g
+            if "q" in d_inputs:
+                d_inputs["q"] += -(B_g @ r_u) + DB_g @ r_x
+            for v, j in fixed:
+                d_inputs[v] += -(m.W[:, j] @ r_g) - self._Ll[:, j] @ r_u + self._DL[:, j] @ r_x
+
+    def linearize(self, inputs, outputs, jacobian):
+        """The kernel's restrained columns of the free variables at this q, for solve_linear."""
+        m = self.options["model"]
+        q = inputs["q"][0]
+        gamma_e, qcols, _ = m.columns(q)                   # cached per q in the kernel
         self._lin = (q, gamma_e[:, self._jf], qcols[m.l_q][:, self._jf],
                      m.rigid_body_equations(q, gamma_e)[:, self._jf])
 
@@ -160,11 +182,6 @@ class TrimFunctionals(om.ExplicitComponent):
     """The responses of a StaticTrim: coefficients = C gamma (at the model's reference values), hinge_moments
     = q H gamma, u = T_l u_l (6 n,) grid displacements relative to the SUPORT, trim_values (every trim
     variable, model order: the fixed inputs and x_free).
-
-    Take the responses from here, not from StaticTrim's states: OpenMDAO's relevance graph links a
-    component's inputs to all its outputs but not its outputs to each other, so a state of the implicit
-    component that feeds no response (u_l under a response on x_free alone) would have its right-hand
-    side dropped from the coupled linear solve; this component reads all three states.
     """
 
     def initialize(self):

@@ -117,3 +117,27 @@ def test_totals_clamped_model():
         p.run_model()
         data = p.check_totals(method="fd", form="central", step=1e-4, step_calc="rel_avg", out_stream=None)
         assert_check_totals(data, atol=1e-5, rtol=1e-5)
+
+
+@FWD_ON_PURPOSE
+@pytest.mark.parametrize("mode", ["fwd", "rev"])
+@pytest.mark.parametrize("response", ["trim_values", "u", "x_free"])
+def test_totals_of_one_response_alone(canard, response, mode):
+    """One response (a trim value, a displacement, the state x_free itself) w.r.t. the incidence alone, as
+    check_totals above (1e-5). With declared partials OpenMDAO's relevance graph linked the incidence to
+    gamma only (the partials declared), not to x_free and u_l through the coupled residuals, so these
+    totals came out zero; StaticTrim is matrix free for that reason."""
+    p = om.Problem()
+    p.model.add_subsystem("trim", StaticTrim(model=canard, free=FREE), promotes=["*"])
+    p.model.add_subsystem("out", TrimFunctionals(model=canard, free=FREE), promotes=["*"])
+    p.model.add_design_var("incidence")
+    tip = int(np.argmax(canard.frame.graph.x[:, 1]))
+    index = {"trim_values": [0, 4], "u": [6 * tip + 2], "x_free": [0, 1]}[response]
+    p.model.add_constraint(response, indices=index, upper=1.0)
+    p.setup(mode=mode)
+    p.set_val("q", Q)
+    p.set_val("URDD3", -9.81)
+    p.run_model()
+    data = p.check_totals(method="fd", form="central", step=1e-3, out_stream=None)
+    assert np.abs(next(iter(data.values()))["J_fd"]).max() > 0.0
+    assert_check_totals(data, atol=1e-5, rtol=1e-5)
