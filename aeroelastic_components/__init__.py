@@ -18,7 +18,8 @@ light):
 - lifting surfaces (chains of CAERO1-like sections): ``LiftingSurface``, ``SurfaceSection``, ``lattice_grids``
 - static aeroelastic trim, restrained or free flying with SUPORT (SOL 144): ``StaticTrimModel``,
   ``AeroReference``, ``Spline``, ``Control``, ``hinge_rotation_control``; its tables: ``derivative_tables``,
-  ``DerivativeTables``
+  ``DerivativeTables``; as OpenMDAO components: ``StaticTrim`` (the trimmed state), ``TrimFunctionals`` (its
+  coefficients, hinge moments, displacements, trim values), ``StabilityDerivatives`` (the three tables)
 - control surfaces and monitor points (``ModelDefinition(control_surfaces=..., aero_monitors=...,
   beam_monitors=...)``): ``BoxSet``, ``ControlSurface`` (AESURF-like), ``AeroMonitor`` (MONPNT1-like),
   ``BeamStation`` (MONPNT3-like)
@@ -55,6 +56,8 @@ _PUBLIC = {
     "Spline": "stability.free_flying_trim", "Control": "stability.free_flying_trim",
     "hinge_rotation_control": "stability.free_flying_trim",
     "derivative_tables": "stability.derivative_tables", "DerivativeTables": "stability.derivative_tables",
+    "StaticTrim": "stability.static_trim_comp", "TrimFunctionals": "stability.static_trim_comp",
+    "StabilityDerivatives": "stability.stability_derivatives_comp",
     "BoxSet": "aerodynamics.box_set", "ControlSurface": "aerodynamics.control_surface",
     "AeroMonitor": "aerodynamics.aero_monitor", "BeamStation": "structures.beam_monitor",
     "read_deck": "nastran.deck", "deck_model": "nastran.deck_model",

@@ -5,7 +5,8 @@ the totals of the same trim as an OpenMDAO problem (StaticTrim + TrimFunctionals
 Sizes: box and element factors on the example model (app/stick_aircraft.py): factor 7 boxes x 100
 elements ~ 3100 boxes, 2000 beam elements (issue 17's size). Phases: setup (FrameGraph -> FrameModel,
 lattice, splines, AIC, StaticTrimModel), the trimmed solve, the three derivative tables (from the same
-columns); baseline in the same run: one rigid lattice solve of the same mesh (``solve_vlm``: AIC + LU +
+columns), the tables with their q-derivatives (StabilityDerivatives' compute + compute_partials: one more
+restrained solve per column); baseline in the same run: one rigid lattice solve of the same mesh (``solve_vlm``: AIC + LU +
 solve). Median of --repeat runs after a warm-up (numba compile excluded).
 
 Totals (issue 17: 10 responses w.r.t. 20 design variables, goal <= 2 x setup + solve): 20 design
@@ -16,7 +17,8 @@ and mid-span plunge, wing tip pitch rotation, winglet tip plunge and pitch rotat
 fuselage end plunge). (CZ and CMY are not among them: a trim at 1 g holds them at the weight's, so their
 totals w.r.t. the twist are zero.) ``compute_totals`` in the mode OpenMDAO picks ('auto': 10 responses
 < 20 design variables -> rev), median of --repeat, each after a run_model at a new twist (the
-linearisation included); checked once against central differences of the kernel's trim.
+linearisation included; the first call, which also sets up OpenMDAO's total-Jacobian bookkeeping, apart);
+checked once against central differences of the kernel's trim.
 Run from the repository root: python benchmarks/bench_aircraft.py [--repeat 3] [--quick] [--markdown FILE]
 """
 import argparse
@@ -30,6 +32,7 @@ import scipy.sparse as sp
 import bench_markdown  # beside this script: its folder is first on sys.path when run as a script
 from aeroelastic_components.aerodynamics.lattice import solve_vlm
 from aeroelastic_components.app.stick_aircraft import aircraft
+from aeroelastic_components.stability.derivative_tables import table_arrays
 from aeroelastic_components.stability.static_trim_comp import StaticTrim, TrimFunctionals
 
 Q = 1.0e4
@@ -132,20 +135,23 @@ def stacked_totals(p, model):
 
 
 def totals_run(model, info, repeat):
-    """Problem setup s, median compute_totals s (after a run_model at a new twist each), the Jacobian."""
+    """Problem setup + run_model s, the first compute_totals s (OpenMDAO sets up its total-Jacobian
+    bookkeeping there), the median of ``repeat`` more (each after a run_model at a new twist), the Jacobian."""
     t0 = time.perf_counter()
     p = totals_problem(model, info)
     p.run_model()
-    t_setup = time.perf_counter() - t0
+    t1 = time.perf_counter()
+    stacked_totals(p, model)
+    t_first = time.perf_counter() - t1
     rng = np.random.default_rng(17)
     times = []
     for _ in range(repeat):
         p.set_val("twist", 0.02 * rng.standard_normal(N_TWIST))
         p.run_model()
-        t0 = time.perf_counter()
+        t2 = time.perf_counter()
         J = stacked_totals(p, model)
-        times.append(time.perf_counter() - t0)
-    return t_setup, statistics.median(times), J, p.get_val("twist")
+        times.append(time.perf_counter() - t2)
+    return t1 - t0, t_first, statistics.median(times), J, p.get_val("twist")
 
 
 def run(n_boxes, n_elements):
@@ -157,11 +163,13 @@ def run(n_boxes, n_elements):
     t2 = time.perf_counter()
     model.derivatives(Q)
     t3 = time.perf_counter()
+    table_arrays(model, Q, q_derivative=True)
+    t3b = time.perf_counter()
     solve_vlm(info["layout"], info["x_aero0"], 2.0, mach=model.mach, symmetric=True)
     t4 = time.perf_counter()
     n_el = sum(c.n_elements for c in info["frame"].graph.chains)
     return {"boxes": model.n_boxes, "elements": n_el, "setup": t1 - t0, "trim": t2 - t1, "tables": t3 - t2,
-            "rigid lattice": t4 - t3, "ANGLEA": res.values["ANGLEA"]}, (model, info)
+            "tables d/dq": t3b - t3, "rigid lattice": t4 - t3b, "ANGLEA": res.values["ANGLEA"]}, (model, info)
 
 
 def main():
@@ -173,10 +181,11 @@ def main():
     sizes = [(3, 20)] if args.quick else [(3, 20), (7, 100)]
     run(1, 1)                                            # warm-up: numba compile
     cols = [("boxes", "d"), ("elements", "d"), ("setup s", ".3f"), ("trimmed solve s", ".3f"),
-            ("setup + solve s", ".3f"), ("tables s", ".3f"), ("rigid lattice s", ".3f"),
+            ("setup + solve s", ".3f"), ("tables s", ".3f"),
+            ("tables + d/dq s", ".3f"), ("rigid lattice s", ".3f"),
             ("(setup + solve) / rigid lattice", ".2f")]
     tcols = [("boxes", "d"), ("setup + solve s", ".3f"), ("problem setup + run_model s", ".3f"),
-             ("totals s (rev, 10 x 20)", ".3f"), ("totals / (setup + solve)", ".2f"), ("goal", None),
+             ("1st totals s", ".3f"), ("totals s (rev, 10 x 20)", ".3f"), ("totals / (setup + solve)", ".2f"), ("goal", None),
              ("vs kernel: max err / tol", ".2g")]
     md = bench_markdown.Table("Setup + trimmed solve", cols)
     mdt = bench_markdown.Table("Totals of 10 responses w.r.t. 20 twist variables", tcols)
@@ -184,17 +193,18 @@ def main():
         runs = [run(nb, ne) for _ in range(args.repeat)]
         model, info = runs[-1][1]
         runs = [r for r, _ in runs]
-        med = {k: statistics.median(r[k] for r in runs) for k in ("setup", "trim", "tables", "rigid lattice")}
+        med = {k: statistics.median(r[k] for r in runs) for k in ("setup", "trim", "tables", "tables d/dq",
+                                                                     "rigid lattice")}
         total = statistics.median(r["setup"] + r["trim"] for r in runs)
         spread = np.ptp([r["ANGLEA"] for r in runs])
         assert spread == 0.0 or spread < 1e-12 * abs(runs[0]["ANGLEA"])
         md.add(runs[0]["boxes"], runs[0]["elements"], med["setup"], med["trim"], total, med["tables"],
-               med["rigid lattice"], total / med["rigid lattice"])
-        t_setup, t_tot, J, twist = totals_run(model, info, args.repeat)
+               med["tables d/dq"], med["rigid lattice"], total / med["rigid lattice"])
+        t_setup, t_first, t_tot, J, twist = totals_run(model, info, args.repeat)
         err, tol = check_against_kernel(model, info, J, twist)
         if not np.all(err <= tol):
             raise RuntimeError(f"totals differ from the kernel's central differences: errors {err}, tolerances {tol}")
-        mdt.add(runs[0]["boxes"], total, t_setup, t_tot, t_tot / total, "<= 2", float(np.max(err / tol)))
+        mdt.add(runs[0]["boxes"], total, t_setup, t_first, t_tot, t_tot / total, "<= 2", float(np.max(err / tol)))
     print(md.markdown() + "\n")
     print(mdt.markdown())
     bench_markdown.write(path, "bench_aircraft.py", [md, mdt],
