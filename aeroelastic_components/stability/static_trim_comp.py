@@ -11,9 +11,10 @@ hinge_moments = q H gamma (one per control).
 
 with x = [fixed inputs, x_free, 1] in the model's variable order. Inputs: q, each fixed trim variable
 (a scalar input of its label), incidence (n_b,) rad. Partials analytic and matrix free
-(``StaticTrim.apply_linear``; exact: the residuals are bilinear in q and gamma); solve_nonlinear is the kernel's direct trim, solve_linear block elimination
-on the kernel's own factors (``StaticTrim.solve_linear``), so a right-hand side costs one box-space
-solve (a back-substitution, or GMRES on the AIC LU above the kernel's dense_below) and two K_ll ones.
+(``StaticTrim.apply_linear``; exact: the residuals are bilinear in q and gamma); solve_nonlinear is the
+kernel's direct trim, solve_linear block elimination on the kernel's own factors
+(``StaticTrim.solve_linear``), so a right-hand side costs one box-space solve (a back-substitution, or
+GMRES on the AIC LU above the kernel's dense_below) and two K_ll ones.
 """
 import numpy as np
 import openmdao.api as om
@@ -98,8 +99,8 @@ class StaticTrim(om.ImplicitComponent):
             dg, du = d_outputs["gamma"], d_outputs["u_l"]
             r_g = m.A @ dg - m.C_l @ du
             r_u = self._Kll @ du - q * (m.B_l @ dg)
-            r_x = q * (self._DB @ dg) if n_r else None
             if n_r:
+                r_x = q * (self._DB @ dg)
                 dx = d_outputs["x_free"]
                 r_g -= m.W[:, jf] @ dx
                 r_u -= self._Ll[:, jf] @ dx
