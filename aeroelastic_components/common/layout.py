@@ -16,11 +16,15 @@ Aerodynamic points (``x_aero0``, ``u_aero``, ``f_aero``), shape (n_points, 3)
 
 Beam nodes (``x_struct0``), shape (n_nodes, 3); states ``u_struct`` flat,
 shape (6 n_nodes,), node-major [ux, uy, uz, rx, ry, rz] in global axes.
-    One line from the clamped root (node 0) to the winglet tip. Beam elements
-    join the node pairs listed in ``BeamLayout.elements``. A fold hinge is a pair
-    of coincident nodes (the wing's last node and the winglet's first) that is not
-    a beam element: the structures discipline joins them by rigid links in all
-    dofs but the rotation about the hinge axis, which has a spring.
+    Beam segments (chains) are runs of consecutive node indices joined by beam
+    elements (``BeamLayout.elements`` lists the node pairs). Segments branch at
+    joints: pairs of coincident nodes that are not a beam element, the second node
+    tied to the first rigidly (locked) or in all dofs but the rotation about an
+    axis, which has a spring. The fold hinge is one such joint (its axis an input of
+    the components); further joints (``BeamJoint``) have their axis and spring here.
+    Supports are SPC-like dof components per node (``NodeConstraint``; default: the
+    clamp, all six dofs of one node). Today's wing + winglet is the instance
+    "wing segment, winglet segment, the fold hinge, a clamp at node 0".
 """
 from dataclasses import dataclass, field
 
@@ -31,7 +35,8 @@ import numpy as np
 class AeroSurface:
     """One lifting surface as a Nastran CAERO1 grid of boxes.
 
-    name    : surface name; the transfer splines it to the beam segment of the same name
+    name    : surface name; the transfer splines it to the beam segment of the same name, or to the
+              one ``BeamLayout.splines`` maps it to
     n_chord : number of chordwise boxes (>= 1)
     n_span  : number of spanwise boxes (>= 1)
     """
@@ -110,26 +115,95 @@ class BeamSegment:
     def nodes(self):
         return np.arange(self.first_node, self.last_node + 1)
 
+    @property
+    def n_elements(self):
+        return self.last_node - self.first_node
+
+
+@dataclass(frozen=True)
+class BeamJoint:
+    """A joint between coincident nodes a, b: b follows a rigidly, or except the rotation alpha about
+    ``axis`` (theta_b = theta_a + alpha h, h = axis normalised) held by a spring ``stiffness`` (N m/rad).
+
+    stiffness = inf: locked (b rigidly tied to a: a branch of one segment off another). The fold hinge
+    is not a BeamJoint: its axis is a component input (``BeamLayout.hinge``).
+    """
+    node_a: int
+    node_b: int
+    axis: tuple = None
+    stiffness: float = np.inf
+    name: str = "joint"
+
+    def __post_init__(self):
+        k = float(self.stiffness)
+        if not k > 0:
+            raise ValueError(f"BeamJoint {self.name!r}: stiffness must be > 0 N*m/rad (inf = locked), got "
+                             f"{self.stiffness!r}")
+        object.__setattr__(self, "stiffness", k)
+        if np.isfinite(k):
+            h = np.asarray(self.axis if self.axis is not None else (), dtype=float)
+            if h.shape != (3,) or not np.all(np.isfinite(h)) or not np.linalg.norm(h) > 1e-12:
+                raise ValueError(f"BeamJoint {self.name!r}: a spring joint needs a finite non-zero axis (3,), "
+                                 f"got {self.axis!r}")
+            object.__setattr__(self, "axis", tuple(float(v) for v in h / np.linalg.norm(h)))
+        else:
+            object.__setattr__(self, "axis", None)
+
+    @property
+    def locked(self):
+        return not np.isfinite(self.stiffness)
+
+
+@dataclass(frozen=True)
+class NodeConstraint:
+    """SPC-like: the dof ``components`` of ``node`` held at zero (Nastran's numbering "123456":
+    1-3 translations x, y, z, 4-6 rotations)."""
+    node: int
+    components: str = "123456"
+
+    def __post_init__(self):
+        text = str(self.components)
+        if not text or any(c not in "123456" for c in text) or len(set(text)) != len(text):
+            raise ValueError(f"NodeConstraint on node {self.node}: components must be distinct digits 1-6 "
+                             f"(1-3 translations x, y, z; 4-6 rotations), got {self.components!r}")
+        object.__setattr__(self, "components", "".join(sorted(text)))
+
+    @property
+    def dofs(self):
+        """Global dof indices (node-major, 6 per node)."""
+        return np.array([6 * self.node + int(c) - 1 for c in self.components], dtype=np.int64)
+
 
 @dataclass(frozen=True)
 class BeamLayout:
-    """Topology of the beam line.
+    """Topology of the beam structure: segments, joints, supports and the aero-surface -> segment map.
 
     n_nodes  : number of nodes
-    segments : BeamSegment per surface, in order root -> tip; consecutive nodes of a
-               segment are joined by beam elements
-    hinge    : (node_inboard, node_outboard) of the fold hinge, coincident nodes that
-               end one segment and start the next; None for a wing without a fold
-    clamp    : the clamped node (the wing root)
+    segments : BeamSegment per chain (a wing, a winglet, a fuselage stick, ...); consecutive nodes
+               of a segment are joined by beam elements; a segment may end on another's first node
+               (a continuous line) and branches at joints
+    hinge    : (node_a, node_b) of the fold hinge, coincident nodes (its axis and spring are the
+               components' ``hinge_axis`` input and ``hinge_stiffness`` option); None without a fold
+    clamp    : the node whose six dofs are fixed (default 0) when ``spcs`` is empty; with ``spcs``
+               the node of the first constraint (the root of ``root_reaction`` / ``root_bending_moment``)
+    joints   : further BeamJoint (locked branches, springs with their own axis)
+    spcs     : NodeConstraint per supported node (empty: the clamp)
+    splines  : ((aero surface, segment), ...): surfaces splined to another segment than the one of
+               their own name (several lattice sections of a kinked surface onto one chain)
     """
     n_nodes: int
     segments: tuple
     hinge: tuple = None
-    clamp: int = 0
+    clamp: int = None
+    joints: tuple = ()
+    spcs: tuple = ()
+    splines: tuple = ()
     elements: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
-        object.__setattr__(self, "segments", tuple(self.segments))
+        for key in ("segments", "joints", "spcs"):
+            object.__setattr__(self, key, tuple(getattr(self, key)))
+        object.__setattr__(self, "splines", tuple((str(a), str(b)) for a, b in self.splines))
         elements = []
         for seg in self.segments:
             if seg.last_node <= seg.first_node:
@@ -140,12 +214,65 @@ class BeamLayout:
         if self.elements.size and self.elements.max() >= self.n_nodes:
             raise ValueError(f"BeamLayout: segments reach node {self.elements.max()} "
                              f"but n_nodes is {self.n_nodes}")
-        if not 0 <= self.clamp < self.n_nodes:
-            raise ValueError(f"BeamLayout: clamp must be a node in [0, {self.n_nodes - 1}], got {self.clamp}")
+        names = self.names
+        if len(set(names)) != len(names):
+            raise ValueError(f"BeamLayout: segment names must be unique, got {names}")
+        if not self.spcs:
+            clamp = 0 if self.clamp is None else self.clamp
+            if int(clamp) != clamp or not 0 <= clamp < self.n_nodes:
+                raise ValueError(f"BeamLayout: clamp must be a node in [0, {self.n_nodes - 1}], got {self.clamp}")
+            object.__setattr__(self, "spcs", (NodeConstraint(int(clamp), "123456"),))
+        for con in self.spcs:
+            if not isinstance(con, NodeConstraint):
+                raise ValueError(f"BeamLayout: spcs must be NodeConstraint objects, got {type(con).__name__}")
+            self._check_node(con.node, f"spcs: NodeConstraint node")
+        if self.clamp is None:
+            object.__setattr__(self, "clamp", self.spcs[0].node)
+        elif self.clamp not in [c.node for c in self.spcs]:
+            raise ValueError(f"BeamLayout: clamp {self.clamp} is not a node of spcs {[c.node for c in self.spcs]}")
+        spc = np.concatenate([c.dofs for c in self.spcs])
+        if np.unique(spc).size != spc.size:
+            d = int(spc[np.flatnonzero(np.bincount(spc) > 1)[0]]) if spc.size else 0
+            raise ValueError(f"BeamLayout: spcs hold node {d // 6} component {d % 6 + 1} twice")
         if self.hinge is not None:
             a, b = self.hinge
             if not (0 <= a < self.n_nodes and 0 <= b < self.n_nodes and a != b):
                 raise ValueError(f"BeamLayout: hinge must name two distinct nodes, got {self.hinge}")
+        dependent = {}
+        for a, b, what in self.joint_pairs():
+            self._check_node(a, f"{what} node_a")
+            self._check_node(b, f"{what} node_b")
+            if a == b:
+                raise ValueError(f"BeamLayout: {what} joins node {a} to itself")
+            if b in dependent:
+                raise ValueError(f"BeamLayout: node {b} is node_b of both {dependent[b]} and {what} (a node follows "
+                                 f"one joint)")
+            dependent[b] = what
+        for a, b, what in self.joint_pairs():
+            if a in dependent:
+                raise ValueError(f"BeamLayout: node {a} is node_a of {what} and node_b of {dependent[a]}: joints "
+                                 f"in series are not supported (tie both to the same node_a)")
+        for con in self.spcs:
+            if con.node in dependent:
+                raise ValueError(f"BeamLayout: node {con.node} has an SPC but follows {dependent[con.node]} "
+                                 f"(constrain its node_a instead)")
+        for surface, segment in self.splines:
+            if segment not in names:
+                raise ValueError(f"BeamLayout.splines: surface {surface!r} is mapped to segment {segment!r}, which "
+                                 f"is not a segment (segments are {names})")
+
+    def _check_node(self, node, what):
+        if int(node) != node or not 0 <= node < self.n_nodes:
+            raise ValueError(f"BeamLayout: {what} {node!r} is not a node (nodes are 0..{self.n_nodes - 1})")
+
+    def joint_pairs(self):
+        """(node_a, node_b, description) of the fold hinge (first, if any) and every BeamJoint."""
+        out = [] if self.hinge is None else [(int(self.hinge[0]), int(self.hinge[1]), "the fold hinge")]
+        for j in self.joints:
+            if not isinstance(j, BeamJoint):
+                raise ValueError(f"BeamLayout: joints must be BeamJoint objects, got {type(j).__name__}")
+            out.append((int(j.node_a), int(j.node_b), f"joint {j.name!r}"))
+        return out
 
     @property
     def n_elements(self):
@@ -160,11 +287,25 @@ class BeamLayout:
     def names(self):
         return tuple(s.name for s in self.segments)
 
+    @property
+    def spc_dofs(self):
+        """Sorted global dof indices held by the spcs."""
+        return np.sort(np.concatenate([c.dofs for c in self.spcs]))
+
+    @property
+    def is_line(self):
+        """True for the original topology: one clamp (all six dofs of one node) and at most the fold hinge."""
+        return not self.joints and len(self.spcs) == 1 and self.spcs[0].components == "123456"
+
     def segment(self, name):
         for s in self.segments:
             if s.name == name:
                 return s
         raise KeyError(f"BeamLayout has no segment {name!r}; segments are {self.names}")
+
+    def spline_segment(self, surface):
+        """The segment aero surface ``surface`` is splined to (``splines``, else the one of its own name)."""
+        return self.segment(dict(self.splines).get(surface, surface))
 
     def element_slice(self, name):
         """Slice of the element-wise arrays (n_elements, ...) that belong to segment ``name``."""

@@ -107,6 +107,9 @@ def _linear_solver(kind, iprint):
 class AeroelasticCoupling(om.Group):
     """The aero-structure loop: displacement transfer, vortex lattice, load transfer, beam.
 
+    The structure is any ``BeamLayout``: the wing + winglet line, or branched segments with joints and
+    SPCs (``structures.frame_layout`` makes one of a restrained FrameGraph), each aero surface splined
+    to its segment (``BeamLayout.splines``).
     Inputs (promoted): ``x_aero0`` (n_points, 3) m, ``x_struct0`` (n_nodes, 3) m, the section
     properties ``A, I1, I2, I12, J, shear_area_1, shear_area_2`` (n_elem,), ``hinge_point``,
     ``hinge_axis`` (3,), ``alpha`` (deg), ``mach``, ``q`` (Pa). States: ``u_struct`` (6 n_nodes,)
@@ -129,6 +132,8 @@ class AeroelasticCoupling(om.Group):
         self.options.declare("symmetric", types=bool, default=True, desc="half model with mirror image")
         self.options.declare("s_ref", default=None, types=(float, type(None)),
                              desc="reference area m^2 (None: planform area of the wing surface)")
+        self.options.declare("c_ref", default=None, types=(float, type(None)),
+                             desc="reference chord m of CM (None: mean aerodynamic chord of the wing surface)")
         self.options.declare("rigid", types=bool, default=False, desc="aerodynamics only, no structure")
         self.options.declare("load_ref", types=(float, type(None)), default=None,
                              desc="load scale of the flight point (N, e.g. q S_ref): the beam residual is "
@@ -147,6 +152,9 @@ class AeroelasticCoupling(om.Group):
                                   "O(n^2) AIC-derivative kernel and the coordinate partials of transfers and beam")
         self.options.declare("control_surfaces", types=tuple, default=(),
                              desc="ControlSurface objects (aerodynamics.control_surface): inputs delta_<name> deg")
+        self.options.declare("orientation", types=(tuple, np.ndarray), default=(1.0, 0.0, 0.0),
+                             desc="CBEAM orientation vector v (3,) or (n_elem, 3), global axes (e.g. "
+                                  "structures.frame_layout's for a branched structure)")
 
     def setup(self):
         opt = self.options
@@ -177,7 +185,8 @@ class AeroelasticCoupling(om.Group):
                            promotes_inputs=["x_aero0", "x_struct0", "f_aero"], promotes_outputs=["f_struct"])
         self.add_subsystem("struct", BeamSolver(layout=bl, material=opt["material"],
                                                 hinge_stiffness=float(opt["hinge_stiffness"]),
-                                                residual_ref=opt["load_ref"], coordinate_partials=opt["geometry_partials"]),
+                                                residual_ref=opt["load_ref"] or 1.0, coordinate_partials=opt["geometry_partials"],
+                                                orientation=opt["orientation"]),
                            promotes_inputs=["x_struct0", "f_struct", *PROP_ORDER] + (["hinge_axis"] if has_hinge else []),
                            promotes_outputs=["u_struct"])
         if so.nonlinear_solver == "newton":
@@ -275,7 +284,7 @@ class StaticAeroelasticPoint(om.Group):
             hinge_in = [("hinge_point", "hinge_point_deformed"), ("hinge_axis", "hinge_axis_deformed")]
         self.add_subsystem("aero_functionals", VortexLatticeAnalysis(
             layout=al, coupling=so.coupling, symmetric=cpl.get("symmetric", True),
-            s_ref=cpl.get("s_ref"), winglet="winglet" if has_wl else None, part="functionals",
+            s_ref=cpl.get("s_ref"), c_ref=cpl.get("c_ref"), winglet="winglet" if has_wl else None, part="functionals",
             geometry_partials=cpl.get("geometry_partials", True)), promotes_inputs=hinge_in + ["*"],
             promotes_outputs=["*"])
         resultants = [c.hinge_resultant(al) for c in cpl.get("control_surfaces", ())]
@@ -291,7 +300,8 @@ class StaticAeroelasticPoint(om.Group):
             if opt["beam_monitors"]:
                 raise ValueError("StaticAeroelasticPoint: beam_monitors need the structure (rigid=False)")
             return
-        self.add_subsystem("internal_loads", BeamInternalLoads(layout=bl, material=mat),
+        self.add_subsystem("internal_loads", BeamInternalLoads(layout=bl, material=mat,
+                                                               orientation=cpl.get("orientation", (1.0, 0.0, 0.0))),
                            promotes_inputs=["x_struct0", "u_struct", "f_struct", *PROP_ORDER]
                            + (["hinge_axis"] if has_hinge else []),
                            promotes_outputs=["element_loads", "root_reaction", "root_bending_moment"]

@@ -7,9 +7,11 @@ System (square, sparse, linear in u; ``u_struct`` is the FULL (6 n_nodes,) node-
 K is the assembled element stiffness (global axes, 6 dof per node). The row operator Rop
 and the constraint rows C implement (master-slave rows, no multipliers):
 
-* clamp node c: its 6 rows become  s * u_c = 0;
-* hinge (a, b), coincident nodes, unit axis h (positive rotation increases cant):
-  - node a rows: (K u - f)_a + (K u - f)_b  (equilibrium of the joint as a whole);
+* each SPC dof d (``layout.spcs``; the clamp: the 6 dofs of one node): its row becomes  s * u_d = 0;
+* each joint (a, b), coincident nodes, unit axis h (the fold hinge: positive rotation increases cant;
+  its axis the input, the layout's BeamJoints their own axis and spring, or locked), as the hinge:
+  - node a rows: (K u - f)_a + (K u - f)_b  (equilibrium of the joint as a whole; an SPC row of a
+    stays s u = 0: the support reacts what b brings);
   - node b translation rows: s (u_b - u_a) = 0;
   - node b rotation rows: h [h . (K u - f)_b,rot + k_h alpha] + s h x (theta_b - theta_a) = 0
     with the fold rotation alpha = h . (theta_b - theta_a). The two parts are orthogonal, so this
@@ -37,6 +39,7 @@ from scipy.sparse.csgraph import connected_components
 
 from ..common.sparse_entries import unique_entries
 from .beam_element import ElementSet, element_dofs, end_transfer, matvec, rmatvec
+from .rigid_elements import rigid_body_modes
 from .section import validate_section
 from .sparse_lu import SparseLU
 
@@ -130,7 +133,7 @@ class SparsePattern:
 
 
 class BeamModel:
-    """Sparse 3D Timoshenko beam model of a ``BeamLayout`` with clamp and fold hinge.
+    """Sparse 3D Timoshenko beam model of a ``BeamLayout``: segments, SPCs, fold hinge and joints.
 
     Parameters
     ----------
@@ -165,31 +168,41 @@ class BeamModel:
         self.n_dof = 6 * nn
         self.elements = layout.elements
         self.dofs = element_dofs(self.elements)
-        self._check_connectivity()
 
         # ---- row operator Rop and constraint entries ------------------------------------------
-        c = layout.clamp
-        clamp_dofs = 6 * c + np.arange(6)
-        keep = np.ones(self.n_dof, dtype=bool)
-        keep[clamp_dofs] = False
+        # supports: the rows of each SPC dof become s u_d = 0
+        spc = layout.spc_dofs
+        is_spc = np.zeros(self.n_dof, dtype=bool)
+        is_spc[spc] = True
+        keep = ~is_spc
         r_out, r_in, r_w = [], [], []
-        e_rows, e_cols = [list(clamp_dofs)], [list(clamp_dofs)]
+        e_rows, e_cols = [list(spc)], [list(spc)]
         self.hinge = layout.hinge
-        if self.hinge is not None:
-            a, b = self.hinge
-            if c in (a, b):
-                raise ValueError(f"layout: the clamp node {c} cannot be a hinge node {self.hinge}")
+        # joints (a, b, unit axis or None, stiffness): the fold hinge first (axis: the input), then the
+        # layout's BeamJoints (fixed axes); each spring joint's h h^T has its 9 weights after the first
+        self.joints = ([] if self.hinge is None else [(*self.hinge, None, kh)]) + \
+            [(j.node_a, j.node_b, None if j.locked else np.asarray(j.axis), j.stiffness) for j in layout.joints]
+        self._fixed_springs = []                       # (weight block, unit axis) of the BeamJoint springs
+        block = 1 if self.hinge is not None else None
+        for k, (a, b, h_fixed, k_j) in enumerate(self.joints):
             at, ar = 6 * a + np.arange(3), 6 * a + 3 + np.arange(3)
             bt, br = 6 * b + np.arange(3), 6 * b + 3 + np.arange(3)
-            self.hinge_dofs = (at, ar, bt, br)
+            if k == 0 and self.hinge is not None:
+                self.hinge_dofs = (at, ar, bt, br)
+                w0 = 1
+            elif np.isfinite(k_j):
+                w0 = 1 + 9 * (len(self._fixed_springs) + (self.hinge is not None))
+                self._fixed_springs.append((w0, h_fixed))
             keep[6 * b:6 * b + 6] = False
-            r_out += list(at) + list(ar)
-            r_in += list(bt) + list(br)
-            r_w += [0] * 6
-            if not self.locked:
+            # the joint's equilibrium: node b's rows added to node a's (not to a's SPC rows: the reaction)
+            to_a = ~is_spc[np.concatenate([at, ar])]
+            r_out += list(np.concatenate([at, ar])[to_a])
+            r_in += list(np.concatenate([bt, br])[to_a])
+            r_w += [0] * int(to_a.sum())
+            if np.isfinite(k_j):
                 for i in range(3):
-                    for k in range(3):
-                        r_out.append(br[i]); r_in.append(br[k]); r_w.append(1 + 3 * i + k)
+                    for m in range(3):
+                        r_out.append(br[i]); r_in.append(br[m]); r_w.append(w0 + 3 * i + m)
             # constraint entries: b-trans (diag, -a), b-rot 3x3 (b, -a)
             e_rows += [list(bt), list(bt)]
             e_cols += [list(bt), list(at)]
@@ -203,6 +216,8 @@ class BeamModel:
         self.rop = (r_out.astype(np.int64), r_in.astype(np.int64), r_w.astype(np.int64))
         self.extra_rows = np.concatenate([np.asarray(x, dtype=np.int64) for x in e_rows])
         self.extra_cols = np.concatenate([np.asarray(x, dtype=np.int64) for x in e_cols])
+        self._restraint_key = None
+        self._check_connectivity()
 
         self._pattern_K = self._pattern_P = self._pattern_raw = None
 
@@ -227,17 +242,38 @@ class BeamModel:
     # ------------------------------------------------------------------------------------------
     def _check_connectivity(self):
         lay = self.layout
-        pairs = [self.elements]
-        if lay.hinge is not None:
-            pairs.append(np.array([lay.hinge]))
-        pairs = np.concatenate(pairs)
+        pairs = np.concatenate([self.elements, np.array([(a, b) for a, b, *_ in self.joints], dtype=int).reshape(-1, 2)])
         g = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(lay.n_nodes,) * 2)
         _, label = connected_components(g, directed=False)
-        loose = np.flatnonzero(label != label[lay.clamp])
+        self._component = label
+        held = np.unique(label[[c.node for c in lay.spcs]])
+        loose = np.flatnonzero(~np.isin(label, held))
         if loose.size:
             raise ValueError(f"layout: node(s) {loose[:10].tolist()} are not connected to the clamp node "
-                             f"{lay.clamp} by elements or the hinge: the structure would be singular "
-                             f"(missing clamp / free-floating part)")
+                             f"{lay.clamp} (or another SPC node) by elements or joints: the structure would be "
+                             f"singular (missing clamp / free-floating part)")
+
+    def check_restraint(self, x):
+        """ValueError (a mechanism) unless the SPCs of each connected part remove its six rigid-body modes,
+        checked on the real parts of the nodes x (n_nodes, 3) before any factorisation."""
+        x = np.real(np.asarray(x)).reshape(-1, 3)
+        key = x.tobytes()
+        if self.layout.is_line or key == self._restraint_key:
+            return
+        spc = self.layout.spc_dofs
+        for part in np.unique(self._component):
+            nodes = np.flatnonzero(self._component == part)
+            ref = x[nodes].mean(axis=0)
+            size = max(float(np.max(np.abs(x[nodes] - ref))), 1e-12)
+            D = rigid_body_modes(x, ref, size)
+            rows = spc[np.isin(spc // 6, nodes)]
+            sv = np.linalg.svd(D[rows], compute_uv=False) if rows.size else np.zeros(0)
+            rank = int(np.sum(sv > 1e-8 * max(sv[0] if sv.size else 1.0, 1.0)))
+            if rank < 6:
+                raise ValueError(f"layout: the spcs {[(c.node, c.components) for c in self.layout.spcs if c.node in nodes]} "
+                                 f"leave {6 - rank} rigid-body mode(s) of the part with nodes {nodes[:5].tolist()}... "
+                                 f"free: a mechanism (add SPC components)")
+        self._restraint_key = key
 
     def hinge_unit_axis(self, hinge_axis):
         """Validate the hinge axis (3,) and return it normalised and its norm."""
@@ -262,30 +298,38 @@ class BeamModel:
             raise ValueError("x_struct0 contains NaN or inf")
         props = section.as_dict() if hasattr(section, "as_dict") else section
         props = validate_section(self.layout.n_elements, **props) if check else props
-        if self.hinge is not None and check:
-            a, b = self.hinge
-            gap = np.linalg.norm(np.real(x[a] - x[b]))
+        if check:
             scale = max(np.max(np.abs(np.real(x))), 1.0)
-            if gap > 1e-9 * scale:
-                raise ValueError(f"x_struct0: hinge nodes {a} and {b} must coincide, they are {gap:.3g} m apart")
+            for a, b, *_ in self.joints:
+                gap = np.linalg.norm(np.real(x[a] - x[b]))
+                if gap > 1e-9 * scale:
+                    kind = "hinge" if self.hinge is not None and (a, b) == tuple(self.hinge) else "joint"
+                    raise ValueError(f"x_struct0: {kind} nodes {a} and {b} must coincide, they are {gap:.3g} m apart")
+            self.check_restraint(x)
         els = self.elements
         return ElementSet(x[els[:, 0]], x[els[:, 1]], self.orientation, self.material.E,
                           self.material.G, props, check=check)
 
     def weights(self, h):
-        """Row-operator weights [1, h_i h_k (i, k = 0..2)] (10,)."""
-        if h is None:
-            return np.ones(1)
-        return np.concatenate([np.ones(1, dtype=h.dtype), np.outer(h, h).ravel()])
+        """Row-operator weights [1, h_i h_k (i, k = 0..2), then h_i h_k of each BeamJoint spring]."""
+        parts = [np.ones(1, dtype=float if h is None else h.dtype)]
+        if h is not None:
+            parts.append(np.outer(h, h).ravel())
+        parts += [np.outer(hj, hj).ravel() for _, hj in self._fixed_springs]
+        return np.concatenate(parts)
 
     def constraint_values(self, h):
         """Values of the constraint entries in the order of ``extra_rows``/``extra_cols``."""
         s = self.scale
-        vals = [np.full(6, s)]
-        if self.hinge is not None:
+        vals = [np.full(self.layout.spc_dofs.size, s)]
+        for k, (_, _, h_fixed, k_j) in enumerate(self.joints):
+            hj = h if (k == 0 and self.hinge is not None) else h_fixed
             vals += [np.full(3, s), np.full(3, -s)]
-            kappa = s if self.locked else self.hinge_stiffness
-            M = s * _skew(h) + kappa * np.outer(h, h)
+            if hj is None:                         # a locked BeamJoint: all six dofs of b slaved to a
+                M = s * np.eye(3)
+            else:
+                kappa = s if not np.isfinite(k_j) else k_j
+                M = s * _skew(hj) + kappa * np.outer(hj, hj)
             vals += [M.ravel(), -M.ravel()]
         return np.concatenate([np.asarray(v) for v in vals])
 
@@ -363,7 +407,8 @@ class BeamModel:
         return u
 
     def stiffness_matrix(self, x_struct0, section, hinge_axis=None, include_spring=True):
-        """Unconstrained assembled stiffness K (+ hinge spring k_h g g^T) as CSC (free model)."""
+        """Unconstrained assembled stiffness K (+ hinge spring k_h g g^T) as CSC (free model; line layouts)."""
+        self._require_line("stiffness_matrix")
         es = self.elements_for(x_struct0, section)
         if self._pattern_raw is None:
             self._pattern_raw = SparsePattern(self.n_dof, self.n_dof, None, np.repeat(self.dofs, 12, axis=1),
@@ -383,6 +428,7 @@ class BeamModel:
         N^T K N (K from ``stiffness_matrix``) is the symmetric reduced stiffness; ``clamped``
         drops the clamp dofs from q.
         """
+        self._require_line("hinge_reduction")
         h, _ = self.hinge_unit_axis(hinge_axis)
         free = np.ones(self.n_dof, dtype=bool)
         if clamped:
@@ -402,6 +448,12 @@ class BeamModel:
                 rows += list(br); cols += [n_q] * 3; vals += list(h)
                 n_q += 1
         return sp.csc_matrix((vals, (rows, cols)), shape=(self.n_dof, n_q))
+
+    def _require_line(self, what):
+        if not self.layout.is_line:
+            raise ValueError(f"BeamModel.{what}: only for the line layout (one clamp, at most the fold hinge); "
+                             f"this layout has joints {[j.name for j in self.layout.joints]} and spcs "
+                             f"{[(c.node, c.components) for c in self.layout.spcs]}")
 
     # ------------------------------------------------------------------------------------------
     def element_u(self, u_struct):

@@ -144,7 +144,7 @@ def attachment_windows(aero_layout, beam_layout, method, g_ref=None, margin=2):
     first = np.empty(n_points, dtype=int)
     last = np.empty(n_points, dtype=int)
     for surf in aero_layout.surfaces:
-        seg = beam_layout.segment(surf.name)
+        seg = beam_layout.spline_segment(surf.name)
         sl = aero_layout.point_slice(surf.name)
         first[sl], last[sl] = seg.first_node, seg.last_node
     if g_ref is None:

@@ -94,7 +94,7 @@ def _complex_step_builds(x_aero0, x_struct0, real_blocks, perturbations, args):
     vals = np.empty((len(perturbations), sum(n_entries)))
     rows, cols = [], []
     for surf, offset in zip(aero_layout.surfaces, np.cumsum([0] + n_entries[:-1])):
-        seg, points = beam_layout.segment(surf.name), aero_layout.point_slice(surf.name)
+        seg, points = beam_layout.spline_segment(surf.name), aero_layout.point_slice(surf.name)
         c = real_blocks[surf.name].choice
         complex_step_passes(np.ascontiguousarray(x_aero0[points]),
                             np.ascontiguousarray(x_struct0[seg.first_node:seg.last_node + 1]),
@@ -133,7 +133,7 @@ class TransferDerivatives:
         # --- struct coordinates: colour groups of nodes per segment
         groups = {}
         for surf in aero_layout.surfaces:
-            seg = beam_layout.segment(surf.name)
+            seg = beam_layout.spline_segment(surf.name)
             nn = seg.last_node - seg.first_node + 1
             if real_blocks[surf.name].depends is None:
                 g = [np.array([k]) for k in range(nn)]
@@ -150,7 +150,7 @@ class TransferDerivatives:
                     perturbed[g[ig]] = True
             node_of_row = np.full(self.n_rows, -1)
             for surf in aero_layout.surfaces:
-                seg = beam_layout.segment(surf.name)
+                seg = beam_layout.spline_segment(surf.name)
                 rows = slice(3 * aero_layout.point_slice(surf.name).start,
                              3 * aero_layout.point_slice(surf.name).stop)
                 depends = real_blocks[surf.name].depends

@@ -6,7 +6,8 @@
 so the aerodynamic forces and the structural loads do the same virtual work (paper
 eq. 11) by construction. G is a scipy.sparse CSR matrix of shape
 (3 n_points, 6 n_nodes) in the layouts of ``aeroelastic_components.common.layout``.
-Each aero surface is attached only to the beam segment of the same name.
+Each aero surface is attached only to one beam segment: the one of the same name, or the one
+``BeamLayout.splines`` maps it to (several lattice sections of a kinked surface onto one chain).
 
 Two methods
 -----------
@@ -105,16 +106,22 @@ class BeamSplineOptions:
 # --------------------------------------------------------------------------- checks
 
 def check_layouts(aero_layout, beam_layout):
-    """Raise ValueError unless every aero surface has a beam segment of the same name."""
+    """Raise ValueError unless every aero surface has a beam segment: the one ``beam_layout.splines``
+    maps it to, else the one of its own name; and every mapped surface exists."""
     if not isinstance(aero_layout, AeroLayout):
         raise ValueError(f"aero_layout must be an AeroLayout, got {type(aero_layout).__name__}")
     if not isinstance(beam_layout, BeamLayout):
         raise ValueError(f"beam_layout must be a BeamLayout, got {type(beam_layout).__name__}")
+    mapped = dict(beam_layout.splines)
     for name in aero_layout.names:
-        if name not in beam_layout.names:
+        if mapped.get(name, name) not in beam_layout.names:
             raise ValueError(f"aero_layout: surface {name!r} has no beam segment of the same name in "
                              f"beam_layout (segments are {beam_layout.names}); each surface is splined "
-                             f"to the segment of its own name")
+                             f"to the segment of its own name or to the one beam_layout.splines maps it to")
+    for name in mapped:
+        if name not in aero_layout.names:
+            raise ValueError(f"beam_layout.splines: surface {name!r} is not an aero surface (surfaces are "
+                             f"{aero_layout.names}): a spline with no boxes")
 
 
 def check_array(value, name, shape):
@@ -399,7 +406,7 @@ def build_surface_blocks(x_aero0, x_struct0, aero_layout, beam_layout, method="r
     same real geometry, whose attachment choices are reused (complex-step passes)."""
     blocks = {}
     for surf in aero_layout.surfaces:
-        seg = beam_layout.segment(surf.name)
+        seg = beam_layout.spline_segment(surf.name)
         blocks[surf.name] = surface_block(x_aero0[aero_layout.point_slice(surf.name)],
                                           x_struct0[seg.first_node:seg.last_node + 1],
                                           surf.name, method, spline_options,
@@ -412,7 +419,7 @@ def global_blocks(blocks, aero_layout, beam_layout):
     for surf in aero_layout.surfaces:
         blk = blocks[surf.name]
         yield (blk.rows + 3 * aero_layout.point_slice(surf.name).start,
-               blk.cols + 6 * beam_layout.segment(surf.name).first_node, blk.vals)
+               blk.cols + 6 * beam_layout.spline_segment(surf.name).first_node, blk.vals)
 
 
 def assemble(blocks, aero_layout, beam_layout):
