@@ -24,7 +24,7 @@ SURFACES = {"wing_inner": ((10.0, 0.0, 0.0), (10.5, 3.0, 0.0), 3.0, 3.0, 3, 3),
             "tip": ((12.0, 10.0, 0.0), (12.3, 11.5, 0.0), 2.0, 1.2, 3, 2),
             "tail": ((20.0, 0.0, 0.8), (21.0, 4.0, 0.8), 2.0, 1.2, 2, 4)}
 SPLINES = {"wing_inner": "wing", "wing_outer": "wing", "tip": "tip", "tail": "tail"}
-REFERENCE = AeroReference(chord=3.0, span=23.0, area=1.0, point=(10.0, 0.0, 0.0))
+REFERENCE = AeroReference(chord=3.0, span=23.0, area=26.5, point=(10.0, 0.0, 0.0))   # half-wing area
 FOLD_K, PITCH_K = 3.0e5, 4.0e6                 # N m/rad
 
 
@@ -86,11 +86,11 @@ def kernel(graph, al, x_aero0, mach):
     return StaticTrimModel(FrameModel(graph), al, x_aero0, splines, mach, REFERENCE, symmetric=True)
 
 
-def coupling_options(graph, al, x_aero0, hinge="fold", **solver):
+def coupling_options(graph, al, x_aero0, hinge="fold", load_ref=None, **solver):
     """(FrameLayout, the coupling dict of StaticAeroelasticPoint) of the same model."""
     from aeroelastic_components.coupling.coupled import CouplingOptions
     fl = frame_layout(graph, SPLINES, hinge=hinge)
     return fl, dict(aero_layout=al, beam_layout=fl.layout, material=fl.material,
-                    hinge_stiffness=float(fl.hinge_stiffness),
+                    hinge_stiffness=float(fl.hinge_stiffness), load_ref=load_ref,
                     solver=CouplingOptions(coupling="linear", transfer="beam_spline", **solver),
                     symmetric=True, s_ref=REFERENCE.area, c_ref=REFERENCE.chord, x_aero0_ref=x_aero0, x_struct0_ref=fl.x_struct0, orientation=fl.orientation)
