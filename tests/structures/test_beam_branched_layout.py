@@ -1,0 +1,196 @@
+"""The beam components on a branched BeamLayout (several segments, locked branch joints, a fold hinge,
+a fixed-axis spring joint, SPCs per component): a T frame through BeamSolver against the closed-form
+tree solution, check_partials of every beam component and of the transfers on the branched aircraft
+layout, and bad layouts named before any solve."""
+import numpy as np
+import openmdao.api as om
+import pytest
+from openmdao.utils.assert_utils import assert_check_partials, assert_near_equal
+
+from aeroelastic_components.common.layout import BeamJoint, BeamLayout, BeamSegment, NodeConstraint
+from aeroelastic_components.structures import AL2024, BeamInternalLoads, BeamSolver
+from aeroelastic_components.structures.beam_element import PROP_ORDER
+from aeroelastic_components.structures.beam_model import BeamModel
+from aeroelastic_components.structures.deformation_comp import BeamDeformation
+from aeroelastic_components.structures.frame_graph import (BeamChain, Constraint, FrameGraph, FrameModelError,
+                                                           JointSpring, RigidLink)
+from aeroelastic_components.structures.frame_layout import frame_layout
+from aeroelastic_components.transfer import DisplacementTransfer, LoadTransfer
+from tests.coupling.branched_models import SPLINES, aircraft
+from tests.structures.frame_testlib import chains_from_segments, gamma, tree_closed_form
+from tests.tolerances import beam_solve_bound, rel_tol
+
+WING = dict(A=0.012, I1=4.0e-5, I2=1.2e-5, I12=0.0, J=2.5e-5, shear_area_1=0.005, shear_area_2=0.004)
+OUTER = dict(A=0.008, I1=2.0e-5, I2=0.6e-5, I12=0.0, J=1.2e-5, shear_area_1=0.003, shear_area_2=0.0025)
+BOOM = dict(A=0.004, I1=3.0e-6, I2=5.0e-6, I12=0.0, J=6.0e-6, shear_area_1=0.002, shear_area_2=0.002)
+FIN = dict(A=0.005, I1=8.0e-6, I2=2.0e-6, I12=0.0, J=3.0e-6, shear_area_1=0.002, shear_area_2=0.0018)
+POINTS = {"root": (0.0, 0.0, 0.0), "J": (0.0, 6.0, 0.0), "tip": (0.5, 12.0, 0.4),
+          "boom": (5.0, 6.0, -0.6), "fin": (5.5, 6.0, 2.0)}
+# a T at J (inner wing, outer wing, a boom aft and down), the fin on a spring at the boom end
+SEGMENTS = [("root", "J", WING, AL2024, (1.0, 0.0, 0.0)), ("J", "tip", OUTER, AL2024, (1.0, 0.0, 0.0)),
+            ("J", "boom", BOOM, AL2024, (0.0, 0.0, 1.0)), ("boom", "fin", FIN, AL2024, (1.0, 0.0, 0.0))]
+LOADS = {"tip": (np.array([120.0, -60.0, 900.0]), np.array([40.0, -300.0, 25.0])),
+         "boom": (np.array([0.0, 80.0, -400.0]), np.array([0.0, 0.0, 0.0])),
+         "fin": (np.array([30.0, 250.0, 50.0]), np.array([-20.0, 10.0, 0.0]))}
+FIN_AXIS, FIN_K = np.array([0.6, 0.0, 0.8]), 2.0e4
+
+
+def t_frame(n_el, hinge):
+    ids, x, chains, pid, outboard = chains_from_segments(POINTS, SEGMENTS, n_el, joints=("boom",))
+    graph = FrameGraph(ids, x, chains, springs=[JointSpring(pid["boom"], outboard["boom"], tuple(FIN_AXIS), FIN_K,
+                                                            "fin hinge")],
+                       spcs=[Constraint(pid["root"], "123456")])
+    return graph, pid, frame_layout(graph, hinge=hinge)
+
+
+@pytest.mark.parametrize("hinge", [None, "fin hinge"])
+@pytest.mark.parametrize("n_el", [1, 4])
+def test_t_frame_through_beam_solver_against_closed_form(n_el, hinge):
+    """The T (J shared by three chains: two locked branch joints) with the fin spring as a fixed-axis
+    BeamJoint (hinge None) or as the fold hinge with its axis an input: nodal displacements exact."""
+    graph, pid, fl = t_frame(n_el, hinge)
+    lay = fl.layout
+    assert len(lay.joints) == (2 if hinge else 3) and (lay.hinge is not None) == bool(hinge)
+    p = om.Problem(reports=False)
+    p.model.add_subsystem("beam", BeamSolver(layout=lay, material=AL2024, hinge_stiffness=fl.hinge_stiffness,
+                                             orientation=fl.orientation), promotes=["*"])
+    p.setup()
+    p["x_struct0"] = fl.x_struct0
+    for k in PROP_ORDER:
+        p[k] = fl.section[k]
+    if hinge:
+        p["hinge_axis"] = fl.hinge_axis
+    f = np.zeros(lay.n_dof)
+    for name, (F, M) in LOADS.items():
+        n = fl.node_of[pid[name]]
+        f[6 * n:6 * n + 6] = np.concatenate([F, M])
+    p["f_struct"] = f
+    p.run_model()
+    u = p["u_struct"]
+    exact = tree_closed_form(POINTS, SEGMENTS, LOADS, "root", joints=[("boom", FIN_AXIS / np.linalg.norm(FIN_AXIS),
+                                                                       FIN_K)])
+    # the elements are nodally exact for end loads: only round-off, the solve's componentwise bound
+    # (tests/tolerances.beam_solve_bound) plus the closed form's few dozen flops (gamma_50)
+    model = BeamModel(lay, AL2024, fl.hinge_stiffness, fl.orientation)
+    du = beam_solve_bound(model, fl.x_struct0, fl.section, u, fl.hinge_axis)
+    for name in ("J", "tip", "boom", "fin"):
+        ut, tt = exact[name]
+        n = fl.node_of[pid[name]]
+        assert_near_equal(u[6 * n:6 * n + 3], ut, rel_tol(du[6 * n:6 * n + 3], ut) + gamma(50))
+        assert_near_equal(u[6 * n + 3:6 * n + 6], tt, rel_tol(du[6 * n + 3:6 * n + 6], tt) + gamma(50))
+    # the copies of J follow it in all six dofs (locked joints: rows s (u_b - u_a) = 0, held to the
+    # solve's round-off of both nodes)
+    for j in lay.joints[:2]:
+        a, b = slice(6 * j.node_a, 6 * j.node_a + 6), slice(6 * j.node_b, 6 * j.node_b + 6)
+        assert np.all(np.abs(u[b] - u[a]) <= du[a] + du[b])
+
+
+# ---- partials on the branched aircraft layout (fold hinge input, fixed spring, locked branches, SPC 246)
+@pytest.fixture(scope="module")
+def branched():
+    graph, al, x_aero0 = aircraft()
+    fl = frame_layout(graph, SPLINES, hinge="fold")
+    x = fl.x_struct0.copy()
+    return fl, al, x_aero0, x
+
+
+def _set_structure(p, fl, rng):
+    p["x_struct0"] = fl.x_struct0
+    for k in PROP_ORDER:
+        p[k] = fl.section[k] * (1 + 0.2 * rng.random(fl.layout.n_elements)) + (1e-6 if k == "I12" else 0.0)
+    p["hinge_axis"] = fl.hinge_axis + np.array([0.0, 0.05, 0.1])
+    p["f_struct"] = rng.standard_normal(fl.layout.n_dof) * 100
+
+
+@pytest.mark.parametrize("comp", ["solver", "loads"])
+def test_beam_components_partials_on_branched_layout(branched, comp):
+    fl, *_ = branched
+    lay = fl.layout
+    rng = np.random.default_rng(3)
+    p = om.Problem(reports=False)
+    cls = BeamSolver if comp == "solver" else BeamInternalLoads
+    kw = dict(hinge_stiffness=fl.hinge_stiffness) if comp == "solver" else {}
+    p.model.add_subsystem("c", cls(layout=lay, material=fl.material, orientation=fl.orientation, **kw),
+                          promotes=["*"])
+    if comp == "loads":                     # (u_struct an input, non-zero at every node: |u| differentiable)
+        p.model.add_subsystem("d", BeamDeformation(layout=lay), promotes=["*"])
+    p.setup(force_alloc_complex=True)
+    _set_structure(p, fl, rng)
+    if comp == "loads":
+        p["u_struct"] = rng.standard_normal(lay.n_dof) * 1e-3
+    p.run_model()
+    if comp == "solver":                    # the residual's partials away from the solution too
+        p["u_struct"] = rng.standard_normal(lay.n_dof) * 1e-3
+    data = p.check_partials(method="cs", compact_print=True, out_stream=None)
+    # complex step (exact) against the analytic partials: round-off of O(|J|) sums (the project's
+    # structures tolerance, tests/structures/test_structures_partials.py)
+    assert_check_partials(data, atol=1e-8, rtol=1e-8)
+
+
+def test_transfer_partials_with_two_sections_on_one_chain(branched):
+    fl, al, x_aero0, _ = branched
+    lay = fl.layout
+    assert lay.spline_segment("wing_inner") is lay.spline_segment("wing_outer")
+    rng = np.random.default_rng(4)
+    kw = dict(aero_layout=al, beam_layout=lay, method="beam_spline", x_aero0_ref=x_aero0, x_struct0_ref=fl.x_struct0)
+    p = om.Problem(reports=False)
+    p.model.add_subsystem("disp", DisplacementTransfer(**kw), promotes=["*"])
+    p.model.add_subsystem("load", LoadTransfer(**kw), promotes=["*"])
+    p.setup(force_alloc_complex=True)
+    p["x_aero0"] = x_aero0
+    p["x_struct0"] = fl.x_struct0
+    p["u_struct"] = 1e-2 * rng.standard_normal(lay.n_dof)
+    p["f_aero"] = 1e3 * rng.standard_normal(x_aero0.shape)
+    p.run_model()
+    data = p.check_partials(method="cs", out_stream=None)
+    # as tests/transfer/test_transfer_partials.py: both exact to ~u cond(spline) |J|
+    assert_check_partials(data, atol=1e-10, rtol=1e-10)
+
+
+# ---- bad input, named before any solve ---------------------------------------------------------
+def test_bad_layouts_are_named():
+    seg = [BeamSegment("a", 0, 2), BeamSegment("b", 3, 5)]
+    with pytest.raises(ValueError, match="joint 'j' node_b 9 is not a node"):
+        BeamLayout(6, seg, joints=[BeamJoint(2, 9, name="j")])
+    with pytest.raises(ValueError, match="NodeConstraint node 7 is not a node"):
+        BeamLayout(6, seg, spcs=[NodeConstraint(7, "123")])
+    with pytest.raises(ValueError, match="components must be distinct digits"):
+        NodeConstraint(0, "127")
+    with pytest.raises(ValueError, match="spring joint needs a finite non-zero axis"):
+        BeamJoint(2, 3, axis=None, stiffness=1e4)
+    with pytest.raises(ValueError, match="node 3 has an SPC but follows joint 'j'"):
+        BeamLayout(6, seg, joints=[BeamJoint(2, 3, name="j")], spcs=[NodeConstraint(0), NodeConstraint(3, "3")])
+    with pytest.raises(ValueError, match="joints in series"):
+        BeamLayout(8, seg + [BeamSegment("c", 6, 7)], joints=[BeamJoint(2, 3, name="j"), BeamJoint(3, 6, name="k")])
+    with pytest.raises(ValueError, match="surface 'wing' is mapped to segment 'fuselage', which is not a segment"):
+        BeamLayout(6, seg, splines=[("wing", "fuselage")])
+
+
+def test_a_mechanism_is_named_before_any_solve():
+    """Two segments on a locked joint held only in z at one node: five rigid-body modes free. The
+    layout check names it when the structure is built (BeamModel.system_matrix: no factorisation)."""
+    lay = BeamLayout(6, [BeamSegment("a", 0, 2), BeamSegment("b", 3, 5)], joints=[BeamJoint(2, 3)],
+                     spcs=[NodeConstraint(0, "3")])
+    x = np.column_stack([np.zeros(6), [0.0, 1.0, 2.0, 2.0, 3.0, 4.0], np.zeros(6)])
+    model = BeamModel(lay, AL2024)
+    with pytest.raises(ValueError, match="leave 5 rigid-body mode"):
+        model.system_matrix(x, WING)
+    loose = BeamLayout(6, [BeamSegment("a", 0, 2), BeamSegment("b", 3, 5)])
+    with pytest.raises(ValueError, match=r"node\(s\) \[3, 4, 5\] are not connected"):
+        BeamModel(loose, AL2024)
+
+
+def test_frame_layout_refuses_what_the_coupled_groups_do_not_model():
+    graph, pid, _ = t_frame(1, None)
+    ids, x = graph.node_ids, graph.x
+    with pytest.raises(FrameModelError, match="rigid links"):
+        frame_layout(FrameGraph(ids, x, graph.chains, rigid_links=[RigidLink(ids[0], (ids[1],))], springs=graph.springs,
+                                spcs=graph.spcs))
+    with pytest.raises(FrameModelError, match="SUPORT"):
+        frame_layout(FrameGraph(ids, x, graph.chains, springs=graph.springs, suport=[Constraint(pid["root"], "3")]))
+    with pytest.raises(FrameModelError, match="hinge: 'fold' is not a joint spring"):
+        frame_layout(graph, hinge="fold")
+    steel = graph.chains[0].material.__class__(E=2.1e11, G=8.1e10, nu=0.3, rho=7850.0, yield_stress=2.5e8)
+    chains = (BeamChain(graph.chains[0].name, graph.chains[0].nodes, WING, steel),) + graph.chains[1:]
+    with pytest.raises(FrameModelError, match="material differs"):
+        frame_layout(FrameGraph(ids, x, chains, springs=graph.springs, spcs=graph.spcs))
