@@ -25,6 +25,9 @@ def _static(args):
     model = load_model(args.model)
     if not isinstance(model, dict):                       # a version-2 model: trimmed as its [trim] says
         return _static_aircraft(args, model)
+    if args.coupled:
+        raise ValueError(f"{args.model}: --coupled applies to version-2 models (a version-1 model always runs "
+                         f"through the coupled groups)")
     result = run_static(model, alpha_deg=args.alpha, mach=args.mach, altitude=args.altitude, q=args.q,
                         cant_deg=args.cant, rigid=args.rigid, divergence=args.divergence, lift=args.lift,
                         blas_threads=args.blas_threads, numba_threads=args.numba_threads, strict=args.strict,
@@ -61,8 +64,13 @@ def _static_aircraft(args, model):
     if given:
         raise ValueError(f"{args.model} is a version-2 model: {', '.join(given)} apply to version-1 models only "
                          f"(edit its [trim] table instead)")
-    result = run_aircraft(model)
-    print(format_aircraft(result))
+    if args.coupled:
+        from aeroelastic_components.app.aircraft_coupled import format_aircraft_coupled, run_aircraft_coupled
+        result = run_aircraft_coupled(model)
+        print(format_aircraft_coupled(result))
+    else:
+        result = run_aircraft(model)
+        print(format_aircraft(result))
     if args.json:
         Path(args.json).write_text(json.dumps({k: v for k, v in result.items() if k != "tables_text"}, indent=1))
         print(f"wrote {args.json}")
@@ -176,6 +184,9 @@ def build_parser():
     st.add_argument("--strict", action="store_true",
                     help="an unstable (q above divergence) or large-deflection result is an error (exit 2), "
                          "not a warning")
+    st.add_argument("--coupled", action="store_true",
+                    help="version-2 restrained models (no SUPORT): run the coupled OpenMDAO groups "
+                         "(StaticAeroelasticPoint) at the [trim]'s fixed ANGLEA instead of the trim kernel")
     st.add_argument("--json", metavar="OUT", help="write the results as JSON")
     st.add_argument("--plot", metavar="DIR", help="write PNG plots of the deformation into DIR (along the beam, "
                                                    "a 3-D view with delta-p and von Mises, the spanwise loading)")

@@ -194,3 +194,22 @@ def test_frame_layout_refuses_what_the_coupled_groups_do_not_model():
     chains = (BeamChain(graph.chains[0].name, graph.chains[0].nodes, WING, steel),) + graph.chains[1:]
     with pytest.raises(FrameModelError, match="material differs"):
         frame_layout(FrameGraph(ids, x, chains, springs=graph.springs, spcs=graph.spcs))
+
+
+@pytest.mark.parametrize("cant, k_h", [(0.0, np.inf), (60.0, 2.0e5)])
+def test_the_atr72_wing_winglet_is_an_instance_of_the_general_description(cant, k_h):
+    """The preset's FrameGraph (graph_from_beam_layout) turned back by frame_layout, its fold spring as the
+    hinge, is the preset's own BeamLayout, nodes and sections: one description, one code path (the paper
+    cases' outputs are bit-identical before and after the generalisation, measured in the report)."""
+    from aeroelastic_components.stability.static_aeroelastic import beam_sections
+    from aeroelastic_components.structures.frame_graph import graph_from_beam_layout
+    from tests.stability.static_aeroelastic_models import small_atr
+    d = small_atr(cant=cant, hinge_stiffness=k_h)
+    geo = d.folding_wing()
+    lay, x = geo.beam_layout, geo.x_struct0()
+    sec = beam_sections(d, geo)
+    fl = frame_layout(graph_from_beam_layout(lay, x, sec, d.material, k_h, geo.hinge_axis), hinge="fold")
+    assert fl.layout == lay and lay.is_line
+    assert np.array_equal(fl.x_struct0, x) and fl.hinge_stiffness == k_h
+    for k in PROP_ORDER:
+        assert np.array_equal(fl.section[k], np.asarray(sec[k]))
