@@ -407,19 +407,23 @@ class BeamModel:
         return u
 
     def stiffness_matrix(self, x_struct0, section, hinge_axis=None, include_spring=True):
-        """Unconstrained assembled stiffness K (+ hinge spring k_h g g^T) as CSC (free model; line layouts)."""
-        self._require_line("stiffness_matrix")
+        """Unconstrained assembled stiffness K (+ each spring joint's k g g^T, g^T u = h . (theta_b - theta_a);
+        ``include_spring`` False: the fold hinge's left out) as CSC (free model)."""
         es = self.elements_for(x_struct0, section)
         if self._pattern_raw is None:
             self._pattern_raw = SparsePattern(self.n_dof, self.n_dof, None, np.repeat(self.dofs, 12, axis=1),
                                               np.tile(self.dofs, (1, 12)))
         K = self._pattern_raw.csc(self._pattern_raw.values(es.Ke, None))
-        if self.hinge is not None and include_spring and not self.locked:
-            h, _ = self.hinge_unit_axis(hinge_axis)
-            _, ar, _, br = self.hinge_dofs
-            g = np.zeros(self.n_dof); g[br] = h; g[ar] = -h
+        for k, (a, b, h_fixed, k_j) in enumerate(self.joints):
+            is_hinge = k == 0 and self.hinge is not None
+            if not np.isfinite(k_j) or (is_hinge and not include_spring):
+                continue
+            h = self.hinge_unit_axis(hinge_axis)[0] if is_hinge else h_fixed
+            g = np.zeros(self.n_dof, dtype=np.result_type(h, float))
+            g[6 * b + 3:6 * b + 6] = h
+            g[6 * a + 3:6 * a + 6] = -h
             gs = sp.csc_matrix(g[:, None])
-            K = (K + self.hinge_stiffness * (gs @ gs.T)).tocsc()
+            K = (K + k_j * (gs @ gs.T)).tocsc()
         return K
 
     def hinge_reduction(self, hinge_axis=None, clamped=True):
@@ -470,19 +474,27 @@ class BeamModel:
         return matvec(end_transfer(es.L), FB).reshape(-1, 2, 6)
 
     def node_element_forces(self, es, u_struct, node):
-        """Sum over the elements at ``node`` of K_e u_e at that node (6,), global axes: N and N*m."""
+        """Sum over the elements at ``node`` (an index, or several coincident ones) of K_e u_e there (6,),
+        global axes: N and N*m."""
         ue = self.element_u(u_struct)
         out = np.zeros(6, dtype=np.result_type(ue, es.Ke))
         for end in (0, 1):
-            ks = np.flatnonzero(self.elements[:, end] == node)
+            ks = np.flatnonzero(np.isin(self.elements[:, end], node))
             if ks.size:
                 out = out + np.einsum("kij,kj->i", es.Ke[ks, 6 * end:6 * end + 6, :], ue[ks])
         return out
 
-    def root_reaction(self, es, u_struct, f_struct):
-        """Support reaction on the structure at the clamp (6,) global [Fx, Fy, Fz, Mx, My, Mz]."""
+    @property
+    def root_nodes(self):
+        """The clamp node and the nodes joined to it (node_b of its joints: coincident, one support)."""
         c = self.layout.clamp
-        return self.node_element_forces(es, u_struct, c) - np.asarray(f_struct)[6 * c:6 * c + 6]
+        return np.array([c] + [b for a, b, *_ in self.joints if a == c], dtype=np.int64)
+
+    def root_reaction(self, es, u_struct, f_struct):
+        """Support reaction on the structure at the clamp (6,) global [Fx, Fy, Fz, Mx, My, Mz] (with the
+        parts joined to the clamp node: the sum over ``root_nodes``)."""
+        f = np.asarray(f_struct).reshape(-1, 6)[self.root_nodes].sum(axis=0)
+        return self.node_element_forces(es, u_struct, self.root_nodes) - f
 
     def hinge_moment(self, es, u_struct, f_struct, hinge_axis):
         """Moment about the hinge axis carried by the fold spring/actuator, N*m.

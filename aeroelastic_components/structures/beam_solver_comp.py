@@ -17,7 +17,7 @@ PROP_DESC = {"A": "cross-section area", "I1": "area moment int y^2 dA (plane 1, 
 
 
 class BeamSolver(om.ImplicitComponent):
-    """Static 3D Timoshenko beam with clamp and fold hinge (see ``beam_model.BeamModel``).
+    """Static 3D Timoshenko beam of a BeamLayout: SPCs (the clamp), fold hinge, joints (``beam_model.BeamModel``).
 
     Residual (linear in u): R = K_sys u_struct - P f_struct. Partials: u_struct, f_struct,
     section properties analytic (sparse); x_struct0 by element-level complex step (exact to

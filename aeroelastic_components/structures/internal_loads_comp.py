@@ -20,7 +20,8 @@ class BeamInternalLoads(om.ExplicitComponent):
     -------
     element_loads : (n_elem, 2, 6) resultants at ends A, B in element axes [N, Vy, Vz, T, My, Mz]
         (N and N*m): exerted on the element part towards A by the part towards B (N > 0 tension).
-    root_reaction : (6,) support reaction on the structure at the clamp, global [F (N), M (N*m)].
+    root_reaction : (6,) support reaction on the structure at the clamp (with the parts joined to the
+        clamp node), global [F (N), M (N*m)].
     root_bending_moment : (2,) N*m, [My, Mz] element-axes resultants of the root element at the
         clamp: My = plane 2 (flapwise for the default v), Mz = plane 1 (chordwise).
     hinge_moment : (1,) N*m (layout with a hinge), moment of the outboard loads about the hinge
@@ -78,10 +79,12 @@ class BeamInternalLoads(om.ExplicitComponent):
         base = 12 * self._root_e + 6 * self._root_end
         self._rbm_idx = base + np.array([4, 5])
         # nodal element-force sums at the clamp (and hinge node b)
-        self._node = {"root": self._node_patterns(c)}
+        roots = m.root_nodes
+        self._node = {"root": self._node_patterns(roots)}
         for tgt in ("u_struct", "x_struct0") + PROP_ORDER:
             self._declare_node("root_reaction", tgt, self._node["root"], rows6=True)
-        self.declare_partials("root_reaction", "f_struct", rows=np.arange(6), cols=6 * c + np.arange(6), val=-1.0)
+        self.declare_partials("root_reaction", "f_struct", rows=np.tile(np.arange(6), roots.size),
+                              cols=(6 * roots[:, None] + np.arange(6)).ravel(), val=-1.0)
         rbm_rows = np.repeat(np.arange(2), 12)
         self.declare_partials("root_bending_moment", "u_struct", rows=rbm_rows,
                               cols=np.tile(m.dofs[self._root_e], 2))
@@ -98,9 +101,10 @@ class BeamInternalLoads(om.ExplicitComponent):
             self.declare_partials("hinge_moment", "hinge_axis")
 
     def _node_patterns(self, node):
-        """Elements/ends at ``node`` and the sparse patterns of their nodal forces (6 rows)."""
+        """Elements/ends at ``node`` (one or several coincident nodes) and the sparse patterns of their
+        nodal forces (6 rows)."""
         m = self.model
-        ee, ends = np.nonzero(m.elements == node)
+        ee, ends = np.nonzero(np.isin(m.elements, node))
         k, k6 = ee.size, np.arange(6)
         dofs, xcols = m.dofs[ee], self._xcols[ee]                      # (k, 12), (k, 6)
         pats = {

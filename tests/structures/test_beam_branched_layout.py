@@ -18,7 +18,7 @@ from aeroelastic_components.structures.frame_layout import frame_layout
 from aeroelastic_components.transfer import DisplacementTransfer, LoadTransfer
 from tests.coupling.branched_models import SPLINES, aircraft
 from tests.structures.frame_testlib import chains_from_segments, gamma, tree_closed_form
-from tests.tolerances import beam_solve_bound, rel_tol
+from tests.tolerances import beam_solve_bound, equilibrium_bound, rel_tol
 
 WING = dict(A=0.012, I1=4.0e-5, I2=1.2e-5, I12=0.0, J=2.5e-5, shear_area_1=0.005, shear_area_2=0.004)
 OUTER = dict(A=0.008, I1=2.0e-5, I2=0.6e-5, I12=0.0, J=1.2e-5, shear_area_1=0.003, shear_area_2=0.0025)
@@ -213,3 +213,41 @@ def test_the_atr72_wing_winglet_is_an_instance_of_the_general_description(cant, 
     assert np.array_equal(fl.x_struct0, x) and fl.hinge_stiffness == k_h
     for k in PROP_ORDER:
         assert np.array_equal(fl.section[k], np.asarray(sec[k]))
+
+
+def test_root_reaction_of_the_branched_layout_balances_the_loads(branched):
+    """Statics through BeamSolver and BeamInternalLoads: the clamp (with the wing chain joined to it) reacts
+    the loads' Fx, Fz and My about it alone: SPC 246 at the other fuselage grids (on the x axis through the
+    clamp) react y forces and x, z moments only, which add nothing to those three components."""
+    fl, *_ = branched
+    lay = fl.layout
+    rng = np.random.default_rng(5)
+    f = (rng.standard_normal((lay.n_nodes, 6)) * 100).ravel()
+    p = om.Problem(reports=False)
+    p.model.add_subsystem("beam", BeamSolver(layout=lay, material=fl.material, hinge_stiffness=fl.hinge_stiffness,
+                                             orientation=fl.orientation), promotes=["*"])
+    p.model.add_subsystem("loads", BeamInternalLoads(layout=lay, material=fl.material, orientation=fl.orientation),
+                          promotes=["*"])
+    p.setup()
+    p["x_struct0"] = fl.x_struct0
+    for k in PROP_ORDER:
+        p[k] = fl.section[k]
+    p["hinge_axis"] = fl.hinge_axis
+    p["f_struct"] = f
+    p.run_model()
+    x = fl.x_struct0
+    c = x[lay.clamp]
+    F = f.reshape(-1, 6)[:, :3].sum(axis=0)
+    M = (f.reshape(-1, 6)[:, 3:] + np.cross(x - c, f.reshape(-1, 6)[:, :3])).sum(axis=0)
+    R = p["root_reaction"]
+    model = BeamModel(lay, fl.material, fl.hinge_stiffness, fl.orientation)
+    # the solve's backward error carried to the clamp by statics (tests/tolerances.equilibrium_bound),
+    # for the forces (origin far away: arm ~ 1e6 makes the bound's force part dominate) and the moments
+    nodes = np.arange(lay.n_nodes)
+    tol_m = equilibrium_bound(model, x, fl.section, p["u_struct"], nodes, c, fl.hinge_axis)
+    tol_f = equilibrium_bound(model, x, fl.section, p["u_struct"], nodes, c + 1e6, fl.hinge_axis) / 1e6
+    assert np.linalg.norm(R[[0, 2]] + F[[0, 2]]) <= tol_f + gamma(lay.n_nodes) * np.linalg.norm(F)
+    assert abs(R[4] + M[1]) <= tol_m + gamma(lay.n_nodes) * np.linalg.norm(M)
+    # and the wing's share matters: without the joined wing chain the clamp's My would miss its root moment
+    wing_root = lay.segment("wing").first_node
+    assert wing_root in BeamModel(lay, fl.material).root_nodes
