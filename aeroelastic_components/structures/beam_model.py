@@ -183,7 +183,6 @@ class BeamModel:
         self.joints = ([] if self.hinge is None else [(*self.hinge, None, kh)]) + \
             [(j.node_a, j.node_b, None if j.locked else np.asarray(j.axis), j.stiffness) for j in layout.joints]
         self._fixed_springs = []                       # (weight block, unit axis) of the BeamJoint springs
-        block = 1 if self.hinge is not None else None
         for k, (a, b, h_fixed, k_j) in enumerate(self.joints):
             at, ar = 6 * a + np.arange(3), 6 * a + 3 + np.arange(3)
             bt, br = 6 * b + np.arange(3), 6 * b + 3 + np.arange(3)
