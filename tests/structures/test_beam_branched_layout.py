@@ -251,3 +251,15 @@ def test_root_reaction_of_the_branched_layout_balances_the_loads(branched):
     # and the wing's share matters: without the joined wing chain the clamp's My would miss its root moment
     wing_root = lay.segment("wing").first_node
     assert wing_root in BeamModel(lay, fl.material).root_nodes
+
+
+def test_a_surface_without_a_spline_or_a_spline_without_boxes_is_named_at_setup():
+    """The transfers check the aero surface -> segment map when the model is set up (before any run)."""
+    graph, al, x_aero0 = aircraft()
+    for splines, match in (({"wing_inner": "wing"}, "surface 'wing_outer' has no beam segment"),
+                           ({**SPLINES, "canard": "tail"}, "surface 'canard' is not an aero surface.*no boxes")):
+        fl = frame_layout(graph, splines)
+        p = om.Problem(reports=False)
+        p.model.add_subsystem("disp", DisplacementTransfer(aero_layout=al, beam_layout=fl.layout))
+        with pytest.raises(ValueError, match=match):
+            p.setup()
