@@ -21,7 +21,8 @@ shape (6 n_nodes,), node-major [ux, uy, uz, rx, ry, rz] in global axes.
     joints: pairs of coincident nodes that are not a beam element, the second node
     tied to the first rigidly (locked) or in all dofs but the rotation about an
     axis, which has a spring. The fold hinge is one such joint (its axis an input of
-    the components); further joints (``BeamJoint``) have their axis and spring here.
+    the components); further joints (``BeamJoint``) have their axis and spring here. Rigid links
+    (``BeamLink``, RBE2-like in all six dofs) tie a node to another's rigid motion across an arm.
     Supports are SPC-like dof components per node (``NodeConstraint``; default: the
     clamp, all six dofs of one node). Today's wing + winglet is the instance
     "wing segment, winglet segment, the fold hinge, a clamp at node 0".
@@ -155,6 +156,16 @@ class BeamJoint:
 
 
 @dataclass(frozen=True)
+class BeamLink:
+    """RBE2-like rigid link, all six components: ``dependent`` follows the rigid motion of ``independent``,
+    u_d = u_i + theta_i x (x_d - x_i), theta_d = theta_i, the arm from the nodes' coordinates (an
+    all-moving tail or a pylon hung off a fuselage node)."""
+    independent: int
+    dependent: int
+    name: str = "rigid link"
+
+
+@dataclass(frozen=True)
 class NodeConstraint:
     """SPC-like: the dof ``components`` of ``node`` held at zero (Nastran's numbering "123456":
     1-3 translations x, y, z, 4-6 rotations)."""
@@ -187,6 +198,7 @@ class BeamLayout:
     clamp    : the node whose six dofs are fixed (default 0) when ``spcs`` is empty; with ``spcs``
                the node of the first constraint (the root of ``root_reaction`` / ``root_bending_moment``)
     joints   : further BeamJoint (locked branches, springs with their own axis)
+    links    : BeamLink (rigid links with an arm: the dependent node need not coincide)
     spcs     : NodeConstraint per supported node (empty: the clamp)
     splines  : ((aero surface, segment), ...): surfaces splined to another segment than the one of
                their own name (several lattice sections of a kinked surface onto one chain)
@@ -198,10 +210,11 @@ class BeamLayout:
     joints: tuple = ()
     spcs: tuple = ()
     splines: tuple = ()
+    links: tuple = ()
     elements: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
-        for key in ("segments", "joints", "spcs"):
+        for key in ("segments", "joints", "spcs", "links"):
             object.__setattr__(self, key, tuple(getattr(self, key)))
         object.__setattr__(self, "splines", tuple((str(a), str(b)) for a, b in self.splines))
         elements = []
@@ -266,12 +279,17 @@ class BeamLayout:
             raise ValueError(f"BeamLayout: {what} {node!r} is not a node (nodes are 0..{self.n_nodes - 1})")
 
     def joint_pairs(self):
-        """(node_a, node_b, description) of the fold hinge (first, if any) and every BeamJoint."""
+        """(node_a, node_b, description) of the fold hinge (first, if any), every BeamJoint, then every
+        BeamLink (independent, dependent)."""
         out = [] if self.hinge is None else [(int(self.hinge[0]), int(self.hinge[1]), "the fold hinge")]
         for j in self.joints:
             if not isinstance(j, BeamJoint):
                 raise ValueError(f"BeamLayout: joints must be BeamJoint objects, got {type(j).__name__}")
             out.append((int(j.node_a), int(j.node_b), f"joint {j.name!r}"))
+        for link in self.links:
+            if not isinstance(link, BeamLink):
+                raise ValueError(f"BeamLayout: links must be BeamLink objects, got {type(link).__name__}")
+            out.append((int(link.independent), int(link.dependent), f"rigid link {link.name!r}"))
         return out
 
     @property
@@ -295,7 +313,7 @@ class BeamLayout:
     @property
     def is_line(self):
         """True for the original topology: one clamp (all six dofs of one node) and at most the fold hinge."""
-        return not self.joints and len(self.spcs) == 1 and self.spcs[0].components == "123456"
+        return not self.joints and not self.links and len(self.spcs) == 1 and self.spcs[0].components == "123456"
 
     def segment(self, name):
         for s in self.segments:

@@ -20,6 +20,8 @@ and the constraint rows C implement (master-slave rows, no multipliers):
     constraints, so the solution equals the Lagrange-multiplier solution exactly.
   - locked hinge (k_h = inf): node b rotation rows s (h x dtheta + h (h . dtheta)) = 0, i.e. all
     6 dofs of b slaved to a: identical equations to the continuous beam.
+* each rigid link (a, b) with arm r = x_b - x_a (RBE2, all six components): as a locked joint, and
+  node a's moment rows gain r x (K u - f)_b,trans, node b's translation rows read s (u_b - u_a + [r]x theta_a) = 0.
 
 s (``constraint_scale``, default E * 1 m) only scales rows; it does not change the solution.
 
@@ -181,7 +183,11 @@ class BeamModel:
         # joints (a, b, unit axis or None, stiffness): the fold hinge first (axis: the input), then the
         # layout's BeamJoints (fixed axes); each spring joint's h h^T has its 9 weights after the first
         self.joints = ([] if self.hinge is None else [(*self.hinge, None, kh)]) + \
-            [(j.node_a, j.node_b, None if j.locked else np.asarray(j.axis), j.stiffness) for j in layout.joints]
+            [(j.node_a, j.node_b, None if j.locked else np.asarray(j.axis), j.stiffness) for j in layout.joints] + \
+            [(lk.independent, lk.dependent, None, np.inf) for lk in layout.links]
+        n_coincident = len(self.joints) - len(layout.links)
+        self.links = [(lk.independent, lk.dependent) for lk in layout.links]
+        link_rows, link_cols = [], []             # the arm terms: rows a-rot <- b-trans (weights) and b-trans x a-rot
         self._fixed_springs = []                       # (weight block, unit axis) of the BeamJoint springs
         for k, (a, b, h_fixed, k_j) in enumerate(self.joints):
             at, ar = 6 * a + np.arange(3), 6 * a + 3 + np.arange(3)
@@ -202,6 +208,13 @@ class BeamModel:
                 for i in range(3):
                     for m in range(3):
                         r_out.append(br[i]); r_in.append(br[m]); r_w.append(w0 + 3 * i + m)
+            if k >= n_coincident:                  # a rigid link: a's moment rows gain r x (K u - f)_b,trans
+                w0 = 1 + 9 * (len(self._fixed_springs) + (self.hinge is not None) + k - n_coincident)
+                for i in range(3):
+                    for m in range(3):
+                        if not is_spc[ar[i]]:
+                            r_out.append(ar[i]); r_in.append(bt[m]); r_w.append(w0 + 3 * i + m)
+                link_rows.append(np.repeat(bt, 3)); link_cols.append(np.tile(ar, 3))
             # constraint entries: b-trans (diag, -a), b-rot 3x3 (b, -a)
             e_rows += [list(bt), list(bt)]
             e_cols += [list(bt), list(at)]
@@ -213,6 +226,9 @@ class BeamModel:
         r_in = np.concatenate([idx, np.array(r_in, dtype=np.int64)])
         r_w = np.concatenate([np.zeros(idx.size, dtype=np.int64), np.array(r_w, dtype=np.int64)])
         self.rop = (r_out.astype(np.int64), r_in.astype(np.int64), r_w.astype(np.int64))
+        # the rigid links' constraint rows s (u_b - u_a + [r]x theta_a) = 0: their [r]x entries last
+        e_rows += link_rows
+        e_cols += link_cols
         self.extra_rows = np.concatenate([np.asarray(x, dtype=np.int64) for x in e_rows])
         self.extra_cols = np.concatenate([np.asarray(x, dtype=np.int64) for x in e_cols])
         self._restraint_key = None
@@ -299,7 +315,7 @@ class BeamModel:
         props = validate_section(self.layout.n_elements, **props) if check else props
         if check:
             scale = max(np.max(np.abs(np.real(x))), 1.0)
-            for a, b, *_ in self.joints:
+            for a, b, *_ in self.joints[:len(self.joints) - len(self.links)]:
                 gap = np.linalg.norm(np.real(x[a] - x[b]))
                 if gap > 1e-9 * scale:
                     kind = "hinge" if self.hinge is not None and (a, b) == tuple(self.hinge) else "joint"
@@ -309,15 +325,25 @@ class BeamModel:
         return ElementSet(x[els[:, 0]], x[els[:, 1]], self.orientation, self.material.E,
                           self.material.G, props, check=check)
 
-    def weights(self, h):
-        """Row-operator weights [1, h_i h_k (i, k = 0..2), then h_i h_k of each BeamJoint spring]."""
+    def link_arms(self, x_struct0):
+        """Arms r = x_b - x_a (n_links, 3) of the rigid links, m (the nodes' own dtype)."""
+        if not self.links:
+            return np.zeros((0, 3))
+        x = np.asarray(x_struct0).reshape(-1, 3)
+        a, b = np.array(self.links).T
+        return x[b] - x[a]
+
+    def weights(self, h, arms=()):
+        """Row-operator weights [1, h_i h_k (i, k = 0..2), then h_i h_k of each BeamJoint spring, then
+        [r]x of each rigid link's arm (``arms`` (n_links, 3))]."""
         parts = [np.ones(1, dtype=float if h is None else h.dtype)]
         if h is not None:
             parts.append(np.outer(h, h).ravel())
         parts += [np.outer(hj, hj).ravel() for _, hj in self._fixed_springs]
+        parts += [_skew(r).ravel() for r in arms]
         return np.concatenate(parts)
 
-    def constraint_values(self, h):
+    def constraint_values(self, h, arms=()):
         """Values of the constraint entries in the order of ``extra_rows``/``extra_cols``."""
         s = self.scale
         vals = [np.full(self.layout.spc_dofs.size, s)]
@@ -330,6 +356,7 @@ class BeamModel:
                 kappa = s if not np.isfinite(k_j) else k_j
                 M = s * _skew(hj) + kappa * np.outer(hj, hj)
             vals += [M.ravel(), -M.ravel()]
+        vals += [s * _skew(r).ravel() for r in arms]
         return np.concatenate([np.asarray(v) for v in vals])
 
     def residual_dh(self, u_struct, f_struct, elements, hinge_axis):
@@ -373,8 +400,9 @@ class BeamModel:
         the values of K_sys on pattern_K (pattern order)."""
         h, _ = self.hinge_unit_axis(hinge_axis)
         es = self.elements_for(x_struct0, section) if elements is None else elements
-        w = self.weights(h)
-        return es, w, self.pattern_K.values(es.Ke, w, self.constraint_values(h))
+        arms = self.link_arms(x_struct0)
+        w = self.weights(h, arms)
+        return es, w, self.pattern_K.values(es.Ke, w, self.constraint_values(h, arms))
 
     def matrices(self, kvals, w):
         """K_sys and P (CSC) from system_values' K_sys values and weights."""
@@ -487,6 +515,9 @@ class BeamModel:
     def root_nodes(self):
         """The clamp node and the nodes joined to it (node_b of its joints: coincident, one support)."""
         c = self.layout.clamp
+        if any(a == c for a, _ in self.links):
+            raise ValueError(f"layout: a rigid link hangs on the clamp node {c}: its root_reaction would need the "
+                             f"link's arm (not supported; hang it on a node next to the clamp)")
         return np.array([c] + [b for a, b, *_ in self.joints if a == c], dtype=np.int64)
 
     def root_reaction(self, es, u_struct, f_struct):

@@ -83,12 +83,40 @@ class BeamSolver(om.ImplicitComponent):
         xcols = np.concatenate([3 * nodes[:, :1] + np.arange(3), 3 * nodes[:, 1:] + np.arange(3)], axis=1)
         raw_rows = np.repeat(m.dofs[:, :, None], 6, axis=2)              # (ne, 12, 6)
         raw_cols = np.repeat(xcols[:, None, :], 12, axis=1)
-        self._pat_x = SparsePattern(nd, 3 * self.options["layout"].n_nodes, m.rop, raw_rows, raw_cols)
+        self._pat_x = SparsePattern(nd, 3 * self.options["layout"].n_nodes, m.rop, raw_rows, raw_cols,
+                                    *self._link_x_entries())
         self._csr_x = CsrPartial(self._pat_x.rows, self._pat_x.cols, (nd, 3 * self.options["layout"].n_nodes))
         self.declare_partials("u_struct", "x_struct0", val=self._csr_x.matrix())
         if m.hinge is not None:
             br = m.hinge_dofs[3]
             self.declare_partials("u_struct", "hinge_axis", rows=np.repeat(br, 3), cols=np.tile(np.arange(3), 3))
+
+    def _link_x_entries(self):
+        """(rows, cols) of the rigid links' arm terms in dR/dx_struct0: a's free moment rows and b's
+        translation rows, each against x_a and x_b (3 + 3 columns)."""
+        m, rows, cols = self.model, [], []
+        spc = set(self.options["layout"].spc_dofs.tolist())
+        for a, b in m.links:
+            xc = np.concatenate([3 * a + np.arange(3), 3 * b + np.arange(3)])
+            for r in [6 * a + 3 + i for i in range(3) if 6 * a + 3 + i not in spc] + [6 * b + i for i in range(3)]:
+                rows += [r] * 6
+                cols += list(xc)
+        return np.array(rows, dtype=np.int64), np.array(cols, dtype=np.int64)
+
+    def _link_x_values(self, es, u, f):
+        """Values on _link_x_entries: with r = x_b - x_a, d(r x F_b)/dr = -[F_b]x (F_b = (K u - f)_b,trans)
+        and d(s [r]x theta_a)/dr = -s [theta_a]x; d/dx_a = -d/dr, d/dx_b = d/dr."""
+        m, vals = self.model, []
+        spc = set(self.options["layout"].spc_dofs.tolist())
+        skew = lambda v: np.array([[0.0 * v[0], -v[2], v[1]], [v[2], 0.0 * v[0], -v[0]], [-v[1], v[0], 0.0 * v[0]]])
+        for a, b in m.links:
+            F_b = m.node_element_forces(es, u, b)[:3] - f[6 * b:6 * b + 3]
+            D_rot, D_tr = -skew(F_b), -m.scale * skew(u[6 * a + 3:6 * a + 6])
+            for i in range(3):
+                if 6 * a + 3 + i not in spc:
+                    vals.append(np.concatenate([-D_rot[i], D_rot[i]]))
+            vals += [np.concatenate([-D_tr[i], D_tr[i]]) for i in range(3)]
+        return np.concatenate(vals) if vals else np.zeros(0)
 
     # ------------------------------------------------------------------------------------------
     def _props(self, inputs):
@@ -155,7 +183,8 @@ class BeamSolver(om.ImplicitComponent):
             return
         if "x_struct0" not in frozen:
             dFx = m.element_cs_dx(inputs["x_struct0"], props, lambda e: m.element_forces(e, u))   # (ne, 12, 6)
-            partials["u_struct", "x_struct0"] = self._csr_x.matrix(self._pat_x.values(dFx, w))
+            partials["u_struct", "x_struct0"] = self._csr_x.matrix(
+                self._pat_x.values(dFx, w, self._link_x_values(es, u, inputs["f_struct"])))
         if m.hinge is not None and "hinge_axis" not in frozen:
             partials["u_struct", "hinge_axis"] = m.residual_dh(u, inputs["f_struct"], es, h_in).ravel()
 

@@ -4,14 +4,14 @@ Each beam chain gets its own run of layout nodes (a BeamSegment); a grid that se
 the node of its first chain, and each later chain's copy is tied to it by a locked ``BeamJoint`` (all
 six dofs slaved: the equations of the shared grid, ``beam_model``). Joint springs become BeamJoints
 with their axis and stiffness, or the fold hinge (``hinge``: its axis then the components' input),
-SPCs NodeConstraints. Not (yet) in the coupled groups: rigid links, SUPORT (free flying), several
-materials; concentrated and line masses are not loads of the restrained static analysis and are left out.
+SPCs NodeConstraints, RBE2-like rigid links (all six components) BeamLinks. Not (yet) in the coupled
+groups: rigid links of some components only, SUPORT (free flying), several materials; concentrated and line masses are not loads of the restrained static analysis and are left out.
 """
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..common.layout import BeamJoint, BeamLayout, BeamSegment, NodeConstraint
+from ..common.layout import BeamJoint, BeamLayout, BeamLink, NodeConstraint, BeamSegment
 from .frame_graph import FrameModelError, parse_components
 from .section import SECTION_KEYS
 
@@ -43,9 +43,10 @@ def frame_layout(graph, splines=(), hinge=None):
     hinge   : name of the JointSpring whose axis becomes the ``hinge_axis`` input (None: every spring
               keeps its axis fixed)
     """
-    if graph.rigid_links:
-        raise FrameModelError(f"rigid links {[r.name for r in graph.rigid_links]}: not supported by the coupled "
-                              f"groups yet (use StaticTrimModel, or coincident grids with a joint)")
+    partial = [r.name for r in graph.rigid_links if parse_components(r.components, r.name) != tuple(range(6))]
+    if partial:
+        raise FrameModelError(f"rigid links {partial}: only all six components (RBE2 123456) in the coupled groups "
+                              f"(use StaticTrimModel for partial ones)")
     if graph.suport:
         raise FrameModelError("SUPORT: the coupled groups solve the restrained (SPC) model; a free-flying model "
                               "is StaticTrimModel's")
@@ -68,6 +69,13 @@ def frame_layout(graph, splines=(), hinge=None):
         props = c.section.as_dict() if hasattr(c.section, "as_dict") else dict(c.section)
         sections.append({k: np.broadcast_to(np.asarray(props[k], dtype=float), (c.n_elements,)) for k in SECTION_KEYS})
         orient.append(np.broadcast_to(np.asarray(c.orientation, dtype=float), (c.n_elements, 3)))
+    links = []
+    for r in graph.rigid_links:
+        for d in ((r.dependent,) if np.ndim(r.dependent) == 0 else tuple(r.dependent)):
+            for g in (r.independent, d):
+                if int(g) not in node_of:
+                    raise FrameModelError(f"rigid link {r.name!r}: grid {g} is in no beam chain")
+            links.append(BeamLink(node_of[int(r.independent)], node_of[int(d)], f"{r.name} -> {d}"))
     missing = [g for g in graph.node_ids if g not in node_of]
     if missing:
         raise FrameModelError(f"grid(s) {missing[:10]} are in no beam chain")
@@ -91,6 +99,7 @@ def frame_layout(graph, splines=(), hinge=None):
         raise FrameModelError("spcs: the restrained model needs SPCs (a clamp)")
     spc_list = [NodeConstraint(n, "".join(str(c + 1) for c in sorted(set(cs)))) for n, cs in spcs.items()]
     pairs = tuple(splines.items()) if isinstance(splines, dict) else tuple(splines)
-    layout = BeamLayout(len(x), segments, hinge=hinge_pair, joints=joints, spcs=spc_list, splines=pairs)
+    layout = BeamLayout(len(x), segments, hinge=hinge_pair, joints=joints, spcs=spc_list, splines=pairs,
+                        links=links)
     section = {k: np.concatenate([s[k] for s in sections]) for k in SECTION_KEYS}
     return FrameLayout(layout, np.array(x), section, np.concatenate(orient), material, hinge_axis, hinge_k, node_of)

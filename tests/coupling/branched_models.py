@@ -7,7 +7,7 @@ import numpy as np
 
 from aeroelastic_components.common.layout import AeroLayout, AeroSurface
 from aeroelastic_components.stability.free_flying_trim import AeroReference, Spline, StaticTrimModel
-from aeroelastic_components.structures.frame_graph import BeamChain, Constraint, FrameGraph, JointSpring
+from aeroelastic_components.structures.frame_graph import BeamChain, Constraint, FrameGraph, JointSpring, RigidLink
 from aeroelastic_components.structures.frame_layout import frame_layout
 from aeroelastic_components.structures.frame_model import FrameModel
 from aeroelastic_components.structures.material import Material
@@ -41,9 +41,11 @@ def axis_point(le, c, frac=0.4):
     return np.asarray(le, dtype=float) + np.array([frac * c, 0.0, 0.0])
 
 
-def aircraft(n_el=1, scale=1.0, hinge="fold"):
+def aircraft(n_el=1, scale=1.0, tail_mount="spring"):
     """(FrameGraph, AeroLayout, x_aero0): scale multiplies E and G (a softer or stiffer frame);
-    n_el: elements per wing panel / tail (the fuselage: one per station gap)."""
+    n_el: elements per wing panel / tail (the fuselage: one per station gap); tail_mount 'spring' (a stub
+    chain up from the fuselage, the tail on a pitch spring at its top) or 'link' (the tail's root grid
+    on an RBE2-like rigid link from the fuselage grid below it, 0.8 m arm, no stub)."""
     mat = Material(E=ALU.E * scale, G=ALU.G * scale, nu=ALU.nu, rho=ALU.rho, yield_stress=ALU.yield_stress,
                    name="scaled")
     ids, xs = [], []
@@ -61,19 +63,23 @@ def aircraft(n_el=1, scale=1.0, hinge="fold"):
     wing += [grid(kink + (wtip - kink) * i / (3 * n_el)) for i in range(1, 3 * n_el + 1)]
     ttip = axis_point(SURFACES["tip"][1], 1.2)
     tip = [grid(wtip)] + [grid(wtip + (ttip - wtip) * i / 2) for i in range(1, 3)]
-    top = grid((20.8, 0.0, 0.8))
+    top = grid((20.8, 0.0, 0.8)) if tail_mount == "spring" else None
     tail_tip = axis_point(SURFACES["tail"][1], 1.2)
     tail = [grid((20.8, 0.0, 0.8))] + [grid(np.array([20.8, 0.0, 0.8]) + (tail_tip - (20.8, 0.0, 0.8)) * i / (2 * n_el))
                                         for i in range(1, 2 * n_el + 1)]
     chains = [BeamChain("fuselage", tuple(fus), FUS, mat, (0.0, 0.0, 1.0)),
               BeamChain("wing", tuple(wing), WING, mat),
               BeamChain("tip", tuple(tip), TIP, mat),
-              BeamChain("stub", (fus[7], top), FUS, mat),
               BeamChain("tail", tuple(tail), TAIL, mat)]
-    springs = [JointSpring(wing[-1], tip[0], (1.0, 0.3, 0.0), FOLD_K, "fold"),
-               JointSpring(top, tail[0], (0.0, 1.0, 0.0), PITCH_K, "tail pitch")]
+    springs = [JointSpring(wing[-1], tip[0], (1.0, 0.3, 0.0), FOLD_K, "fold")]
+    links = []
+    if tail_mount == "spring":
+        chains.insert(3, BeamChain("stub", (fus[7], top), FUS, mat))
+        springs.append(JointSpring(top, tail[0], (0.0, 1.0, 0.0), PITCH_K, "tail pitch"))
+    else:
+        links.append(RigidLink(fus[7], (tail[0],), "123456", "tail mount"))
     spcs = [Constraint(fus[4], "123456")] + [Constraint(g, "246") for k, g in enumerate(fus) if k != 4]
-    graph = FrameGraph(tuple(ids), np.array(xs), chains, springs=springs, spcs=spcs)
+    graph = FrameGraph(tuple(ids), np.array(xs), chains, rigid_links=links, springs=springs, spcs=spcs)
     al = AeroLayout([AeroSurface(n, s[4], s[5]) for n, s in SURFACES.items()])
     x_aero0 = np.concatenate([corner_grid(*s).reshape(-1, 3) for s in SURFACES.values()])
     return graph, al, x_aero0

@@ -5,7 +5,8 @@ partials and totals.
 
 The model (branched_models.py): a fuselage stick clamped at the wing-root grid with SPC 246 on its other
 grids, a kinked wing (two lattice sections splined to one chain) with a flat tip on a fold spring (the
-``hinge_axis`` input), a stub and a horizontal tail on a pitch spring (a fixed-axis BeamJoint).
+``hinge_axis`` input), a horizontal tail on a stub and a pitch spring (a fixed-axis BeamJoint) or on a
+rigid link from the fuselage (a BeamLink).
 
 Why the kernel at (ANGLEA = sin a, q cos a): the coupled normalwash is -V(a) . (n + dn u) with V(a) =
 (cos a, 0, sin a); on flat surfaces (n = e_z, so e_z . dn = 0 exactly) it is -sin a - cos a e_x . dn u,
@@ -51,10 +52,10 @@ def point_problem(fl, cpl, x_aero0, stress=False, complex_step=False):
     return prob
 
 
-@pytest.fixture(scope="module")
-def model():
-    graph, al, x_aero0 = aircraft()
-    return graph, al, x_aero0
+@pytest.fixture(scope="module", params=["spring", "link"])
+def model(request):
+    """The tail on a pitch spring atop a stub chain, or on a rigid link (RBE2, 0.8 m arm) from the fuselage."""
+    return aircraft(tail_mount=request.param)
 
 
 def test_branched_point_equals_restrained_kernel(model):
@@ -73,7 +74,7 @@ def test_branched_point_equals_restrained_kernel(model):
     # Both are direct solves of the same linear equations (structure, splines, lattice) assembled and
     # ordered differently, so they differ by round-off only. The issue asks 1e-10; the first-order
     # worst case of the frame solve (frame_solve_bound, |K^-1| |dK| |u|, every rounding aligned) is
-    # ~5e-10 of |u| here, the measured difference ~1e-12 (lift, CM: ~4e-13): 1e-10 is 100 x the
+    # ~5e-10 of |u| here, the measured difference <= 1e-12 (lift, CM: ~4e-13; both mounts): 1e-10 is 100 x the
     # measured round-off and would catch any modelling difference (a wrong SPC row, spline or joint
     # gives >= 1e-6; the alpha linearisation left out above gives 6e-5).
     assert prob.get_val("lift")[0] == pytest.approx(lift_k, rel=1e-10)

@@ -86,9 +86,11 @@ def test_t_frame_through_beam_solver_against_closed_form(n_el, hinge):
 
 
 # ---- partials on the branched aircraft layout (fold hinge input, fixed spring, locked branches, SPC 246)
-@pytest.fixture(scope="module")
-def branched():
-    graph, al, x_aero0 = aircraft()
+@pytest.fixture(scope="module", params=["spring", "link"])
+def branched(request):
+    """The branched aircraft's layout, its tail on a pitch spring or on a rigid link (a BeamLink: the
+    arm's terms in the x_struct0 partials)."""
+    graph, al, x_aero0 = aircraft(tail_mount=request.param)
     fl = frame_layout(graph, SPLINES, hinge="fold")
     x = fl.x_struct0.copy()
     return fl, al, x_aero0, x
@@ -183,9 +185,9 @@ def test_a_mechanism_is_named_before_any_solve():
 def test_frame_layout_refuses_what_the_coupled_groups_do_not_model():
     graph, pid, _ = t_frame(1, None)
     ids, x = graph.node_ids, graph.x
-    with pytest.raises(FrameModelError, match="rigid links"):
-        frame_layout(FrameGraph(ids, x, graph.chains, rigid_links=[RigidLink(ids[0], (ids[1],))], springs=graph.springs,
-                                spcs=graph.spcs))
+    with pytest.raises(FrameModelError, match="only all six components"):
+        frame_layout(FrameGraph(ids, x, graph.chains, rigid_links=[RigidLink(ids[-1], (ids[1],), "123")],
+                                springs=graph.springs, spcs=graph.spcs))
     with pytest.raises(FrameModelError, match="SUPORT"):
         frame_layout(FrameGraph(ids, x, graph.chains, springs=graph.springs, suport=[Constraint(pid["root"], "3")]))
     with pytest.raises(FrameModelError, match="hinge: 'fold' is not a joint spring"):
