@@ -7,9 +7,11 @@ System (square, sparse, linear in u; ``u_struct`` is the FULL (6 n_nodes,) node-
 K is the assembled element stiffness (global axes, 6 dof per node). The row operator Rop
 and the constraint rows C implement (master-slave rows, no multipliers):
 
-* clamp node c: its 6 rows become  s * u_c = 0;
-* hinge (a, b), coincident nodes, unit axis h (positive rotation increases cant):
-  - node a rows: (K u - f)_a + (K u - f)_b  (equilibrium of the joint as a whole);
+* each SPC dof d (``layout.spcs``; the clamp: the 6 dofs of one node): its row becomes  s * u_d = 0;
+* each joint (a, b), coincident nodes, unit axis h (the fold hinge: positive rotation increases cant;
+  its axis the input, the layout's BeamJoints their own axis and spring, or locked), as the hinge:
+  - node a rows: (K u - f)_a + (K u - f)_b  (equilibrium of the joint as a whole; an SPC row of a
+    stays s u = 0: the support reacts what b brings);
   - node b translation rows: s (u_b - u_a) = 0;
   - node b rotation rows: h [h . (K u - f)_b,rot + k_h alpha] + s h x (theta_b - theta_a) = 0
     with the fold rotation alpha = h . (theta_b - theta_a). The two parts are orthogonal, so this
@@ -18,6 +20,8 @@ and the constraint rows C implement (master-slave rows, no multipliers):
     constraints, so the solution equals the Lagrange-multiplier solution exactly.
   - locked hinge (k_h = inf): node b rotation rows s (h x dtheta + h (h . dtheta)) = 0, i.e. all
     6 dofs of b slaved to a: identical equations to the continuous beam.
+* each rigid link (a, b) with arm r = x_b - x_a (RBE2, all six components): as a locked joint, and
+  node a's moment rows gain r x (K u - f)_b,trans, node b's translation rows read s (u_b - u_a + [r]x theta_a) = 0.
 
 s (``constraint_scale``, default E * 1 m) only scales rows; it does not change the solution.
 
@@ -37,6 +41,7 @@ from scipy.sparse.csgraph import connected_components
 
 from ..common.sparse_entries import unique_entries
 from .beam_element import ElementSet, element_dofs, end_transfer, matvec, rmatvec
+from .rigid_elements import rigid_body_modes
 from .section import validate_section
 from .sparse_lu import SparseLU
 
@@ -130,7 +135,7 @@ class SparsePattern:
 
 
 class BeamModel:
-    """Sparse 3D Timoshenko beam model of a ``BeamLayout`` with clamp and fold hinge.
+    """Sparse 3D Timoshenko beam model of a ``BeamLayout``: segments, SPCs, fold hinge and joints.
 
     Parameters
     ----------
@@ -165,31 +170,51 @@ class BeamModel:
         self.n_dof = 6 * nn
         self.elements = layout.elements
         self.dofs = element_dofs(self.elements)
-        self._check_connectivity()
 
         # ---- row operator Rop and constraint entries ------------------------------------------
-        c = layout.clamp
-        clamp_dofs = 6 * c + np.arange(6)
-        keep = np.ones(self.n_dof, dtype=bool)
-        keep[clamp_dofs] = False
+        # supports: the rows of each SPC dof become s u_d = 0
+        spc = layout.spc_dofs
+        is_spc = np.zeros(self.n_dof, dtype=bool)
+        is_spc[spc] = True
+        keep = ~is_spc
         r_out, r_in, r_w = [], [], []
-        e_rows, e_cols = [list(clamp_dofs)], [list(clamp_dofs)]
+        e_rows, e_cols = [list(spc)], [list(spc)]
         self.hinge = layout.hinge
-        if self.hinge is not None:
-            a, b = self.hinge
-            if c in (a, b):
-                raise ValueError(f"layout: the clamp node {c} cannot be a hinge node {self.hinge}")
+        # joints (a, b, unit axis or None, stiffness): the fold hinge first (axis: the input), then the
+        # layout's BeamJoints (fixed axes); each spring joint's h h^T has its 9 weights after the first
+        self.joints = ([] if self.hinge is None else [(*self.hinge, None, kh)]) + \
+            [(j.node_a, j.node_b, None if j.locked else np.asarray(j.axis), j.stiffness) for j in layout.joints] + \
+            [(lk.independent, lk.dependent, None, np.inf) for lk in layout.links]
+        n_coincident = len(self.joints) - len(layout.links)
+        self.links = [(lk.independent, lk.dependent) for lk in layout.links]
+        link_rows, link_cols = [], []             # the arm terms: rows a-rot <- b-trans (weights) and b-trans x a-rot
+        self._fixed_springs = []                       # (weight block, unit axis) of the BeamJoint springs
+        for k, (a, b, h_fixed, k_j) in enumerate(self.joints):
             at, ar = 6 * a + np.arange(3), 6 * a + 3 + np.arange(3)
             bt, br = 6 * b + np.arange(3), 6 * b + 3 + np.arange(3)
-            self.hinge_dofs = (at, ar, bt, br)
+            if k == 0 and self.hinge is not None:
+                self.hinge_dofs = (at, ar, bt, br)
+                w0 = 1
+            elif np.isfinite(k_j):
+                w0 = 1 + 9 * (len(self._fixed_springs) + (self.hinge is not None))
+                self._fixed_springs.append((w0, h_fixed))
             keep[6 * b:6 * b + 6] = False
-            r_out += list(at) + list(ar)
-            r_in += list(bt) + list(br)
-            r_w += [0] * 6
-            if not self.locked:
+            # the joint's equilibrium: node b's rows added to node a's (not to a's SPC rows: the reaction)
+            to_a = ~is_spc[np.concatenate([at, ar])]
+            r_out += list(np.concatenate([at, ar])[to_a])
+            r_in += list(np.concatenate([bt, br])[to_a])
+            r_w += [0] * int(to_a.sum())
+            if np.isfinite(k_j):
                 for i in range(3):
-                    for k in range(3):
-                        r_out.append(br[i]); r_in.append(br[k]); r_w.append(1 + 3 * i + k)
+                    for m in range(3):
+                        r_out.append(br[i]); r_in.append(br[m]); r_w.append(w0 + 3 * i + m)
+            if k >= n_coincident:                  # a rigid link: a's moment rows gain r x (K u - f)_b,trans
+                w0 = 1 + 9 * (len(self._fixed_springs) + (self.hinge is not None) + k - n_coincident)
+                for i in range(3):
+                    for m in range(3):
+                        if not is_spc[ar[i]]:
+                            r_out.append(ar[i]); r_in.append(bt[m]); r_w.append(w0 + 3 * i + m)
+                link_rows.append(np.repeat(bt, 3)); link_cols.append(np.tile(ar, 3))
             # constraint entries: b-trans (diag, -a), b-rot 3x3 (b, -a)
             e_rows += [list(bt), list(bt)]
             e_cols += [list(bt), list(at)]
@@ -201,8 +226,13 @@ class BeamModel:
         r_in = np.concatenate([idx, np.array(r_in, dtype=np.int64)])
         r_w = np.concatenate([np.zeros(idx.size, dtype=np.int64), np.array(r_w, dtype=np.int64)])
         self.rop = (r_out.astype(np.int64), r_in.astype(np.int64), r_w.astype(np.int64))
+        # the rigid links' constraint rows s (u_b - u_a + [r]x theta_a) = 0: their [r]x entries last
+        e_rows += link_rows
+        e_cols += link_cols
         self.extra_rows = np.concatenate([np.asarray(x, dtype=np.int64) for x in e_rows])
         self.extra_cols = np.concatenate([np.asarray(x, dtype=np.int64) for x in e_cols])
+        self._restraint_key = None
+        self._check_connectivity()
 
         self._pattern_K = self._pattern_P = self._pattern_raw = None
 
@@ -227,17 +257,38 @@ class BeamModel:
     # ------------------------------------------------------------------------------------------
     def _check_connectivity(self):
         lay = self.layout
-        pairs = [self.elements]
-        if lay.hinge is not None:
-            pairs.append(np.array([lay.hinge]))
-        pairs = np.concatenate(pairs)
+        pairs = np.concatenate([self.elements, np.array([(a, b) for a, b, *_ in self.joints], dtype=int).reshape(-1, 2)])
         g = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(lay.n_nodes,) * 2)
         _, label = connected_components(g, directed=False)
-        loose = np.flatnonzero(label != label[lay.clamp])
+        self._component = label
+        held = np.unique(label[[c.node for c in lay.spcs]])
+        loose = np.flatnonzero(~np.isin(label, held))
         if loose.size:
             raise ValueError(f"layout: node(s) {loose[:10].tolist()} are not connected to the clamp node "
-                             f"{lay.clamp} by elements or the hinge: the structure would be singular "
-                             f"(missing clamp / free-floating part)")
+                             f"{lay.clamp} (or another SPC node) by elements or joints: the structure would be "
+                             f"singular (missing clamp / free-floating part)")
+
+    def check_restraint(self, x):
+        """ValueError (a mechanism) unless the SPCs of each connected part remove its six rigid-body modes,
+        checked on the real parts of the nodes x (n_nodes, 3) before any factorisation."""
+        x = np.real(np.asarray(x)).reshape(-1, 3)
+        key = x.tobytes()
+        if self.layout.is_line or key == self._restraint_key:
+            return
+        spc = self.layout.spc_dofs
+        for part in np.unique(self._component):
+            nodes = np.flatnonzero(self._component == part)
+            ref = x[nodes].mean(axis=0)
+            size = max(float(np.max(np.abs(x[nodes] - ref))), 1e-12)
+            D = rigid_body_modes(x, ref, size)
+            rows = spc[np.isin(spc // 6, nodes)]
+            sv = np.linalg.svd(D[rows], compute_uv=False) if rows.size else np.zeros(0)
+            rank = int(np.sum(sv > 1e-8 * max(sv[0] if sv.size else 1.0, 1.0)))
+            if rank < 6:
+                raise ValueError(f"layout: the spcs {[(c.node, c.components) for c in self.layout.spcs if c.node in nodes]} "
+                                 f"leave {6 - rank} rigid-body mode(s) of the part with nodes {nodes[:5].tolist()}... "
+                                 f"free: a mechanism (add SPC components)")
+        self._restraint_key = key
 
     def hinge_unit_axis(self, hinge_axis):
         """Validate the hinge axis (3,) and return it normalised and its norm."""
@@ -262,31 +313,50 @@ class BeamModel:
             raise ValueError("x_struct0 contains NaN or inf")
         props = section.as_dict() if hasattr(section, "as_dict") else section
         props = validate_section(self.layout.n_elements, **props) if check else props
-        if self.hinge is not None and check:
-            a, b = self.hinge
-            gap = np.linalg.norm(np.real(x[a] - x[b]))
+        if check:
             scale = max(np.max(np.abs(np.real(x))), 1.0)
-            if gap > 1e-9 * scale:
-                raise ValueError(f"x_struct0: hinge nodes {a} and {b} must coincide, they are {gap:.3g} m apart")
+            for a, b, *_ in self.joints[:len(self.joints) - len(self.links)]:
+                gap = np.linalg.norm(np.real(x[a] - x[b]))
+                if gap > 1e-9 * scale:
+                    kind = "hinge" if self.hinge is not None and (a, b) == tuple(self.hinge) else "joint"
+                    raise ValueError(f"x_struct0: {kind} nodes {a} and {b} must coincide, they are {gap:.3g} m apart")
+            self.check_restraint(x)
         els = self.elements
         return ElementSet(x[els[:, 0]], x[els[:, 1]], self.orientation, self.material.E,
                           self.material.G, props, check=check)
 
-    def weights(self, h):
-        """Row-operator weights [1, h_i h_k (i, k = 0..2)] (10,)."""
-        if h is None:
-            return np.ones(1)
-        return np.concatenate([np.ones(1, dtype=h.dtype), np.outer(h, h).ravel()])
+    def link_arms(self, x_struct0):
+        """Arms r = x_b - x_a (n_links, 3) of the rigid links, m (the nodes' own dtype)."""
+        if not self.links:
+            return np.zeros((0, 3))
+        x = np.asarray(x_struct0).reshape(-1, 3)
+        a, b = np.array(self.links).T
+        return x[b] - x[a]
 
-    def constraint_values(self, h):
+    def weights(self, h, arms=()):
+        """Row-operator weights [1, h_i h_k (i, k = 0..2), then h_i h_k of each BeamJoint spring, then
+        [r]x of each rigid link's arm (``arms`` (n_links, 3))]."""
+        parts = [np.ones(1, dtype=float if h is None else h.dtype)]
+        if h is not None:
+            parts.append(np.outer(h, h).ravel())
+        parts += [np.outer(hj, hj).ravel() for _, hj in self._fixed_springs]
+        parts += [_skew(r).ravel() for r in arms]
+        return np.concatenate(parts)
+
+    def constraint_values(self, h, arms=()):
         """Values of the constraint entries in the order of ``extra_rows``/``extra_cols``."""
         s = self.scale
-        vals = [np.full(6, s)]
-        if self.hinge is not None:
+        vals = [np.full(self.layout.spc_dofs.size, s)]
+        for k, (_, _, h_fixed, k_j) in enumerate(self.joints):
+            hj = h if (k == 0 and self.hinge is not None) else h_fixed
             vals += [np.full(3, s), np.full(3, -s)]
-            kappa = s if self.locked else self.hinge_stiffness
-            M = s * _skew(h) + kappa * np.outer(h, h)
+            if hj is None:                         # a locked BeamJoint: all six dofs of b slaved to a
+                M = s * np.eye(3)
+            else:
+                kappa = s if not np.isfinite(k_j) else k_j
+                M = s * _skew(hj) + kappa * np.outer(hj, hj)
             vals += [M.ravel(), -M.ravel()]
+        vals += [s * _skew(r).ravel() for r in arms]
         return np.concatenate([np.asarray(v) for v in vals])
 
     def residual_dh(self, u_struct, f_struct, elements, hinge_axis):
@@ -330,8 +400,9 @@ class BeamModel:
         the values of K_sys on pattern_K (pattern order)."""
         h, _ = self.hinge_unit_axis(hinge_axis)
         es = self.elements_for(x_struct0, section) if elements is None else elements
-        w = self.weights(h)
-        return es, w, self.pattern_K.values(es.Ke, w, self.constraint_values(h))
+        arms = self.link_arms(x_struct0)
+        w = self.weights(h, arms)
+        return es, w, self.pattern_K.values(es.Ke, w, self.constraint_values(h, arms))
 
     def matrices(self, kvals, w):
         """K_sys and P (CSC) from system_values' K_sys values and weights."""
@@ -363,18 +434,23 @@ class BeamModel:
         return u
 
     def stiffness_matrix(self, x_struct0, section, hinge_axis=None, include_spring=True):
-        """Unconstrained assembled stiffness K (+ hinge spring k_h g g^T) as CSC (free model)."""
+        """Unconstrained assembled stiffness K (+ each spring joint's k g g^T, g^T u = h . (theta_b - theta_a);
+        ``include_spring`` False: the fold hinge's left out) as CSC (free model)."""
         es = self.elements_for(x_struct0, section)
         if self._pattern_raw is None:
             self._pattern_raw = SparsePattern(self.n_dof, self.n_dof, None, np.repeat(self.dofs, 12, axis=1),
                                               np.tile(self.dofs, (1, 12)))
         K = self._pattern_raw.csc(self._pattern_raw.values(es.Ke, None))
-        if self.hinge is not None and include_spring and not self.locked:
-            h, _ = self.hinge_unit_axis(hinge_axis)
-            _, ar, _, br = self.hinge_dofs
-            g = np.zeros(self.n_dof); g[br] = h; g[ar] = -h
+        for k, (a, b, h_fixed, k_j) in enumerate(self.joints):
+            is_hinge = k == 0 and self.hinge is not None
+            if not np.isfinite(k_j) or (is_hinge and not include_spring):
+                continue
+            h = self.hinge_unit_axis(hinge_axis)[0] if is_hinge else h_fixed
+            g = np.zeros(self.n_dof, dtype=np.result_type(h, float))
+            g[6 * b + 3:6 * b + 6] = h
+            g[6 * a + 3:6 * a + 6] = -h
             gs = sp.csc_matrix(g[:, None])
-            K = (K + self.hinge_stiffness * (gs @ gs.T)).tocsc()
+            K = (K + k_j * (gs @ gs.T)).tocsc()
         return K
 
     def hinge_reduction(self, hinge_axis=None, clamped=True):
@@ -383,6 +459,7 @@ class BeamModel:
         N^T K N (K from ``stiffness_matrix``) is the symmetric reduced stiffness; ``clamped``
         drops the clamp dofs from q.
         """
+        self._require_line("hinge_reduction")
         h, _ = self.hinge_unit_axis(hinge_axis)
         free = np.ones(self.n_dof, dtype=bool)
         if clamped:
@@ -403,6 +480,12 @@ class BeamModel:
                 n_q += 1
         return sp.csc_matrix((vals, (rows, cols)), shape=(self.n_dof, n_q))
 
+    def _require_line(self, what):
+        if not self.layout.is_line:
+            raise ValueError(f"BeamModel.{what}: only for the line layout (one clamp, at most the fold hinge); "
+                             f"this layout has joints {[j.name for j in self.layout.joints]} and spcs "
+                             f"{[(c.node, c.components) for c in self.layout.spcs]}")
+
     # ------------------------------------------------------------------------------------------
     def element_u(self, u_struct):
         """Element dof vectors (n_elem, 12) from u_struct (6 n_nodes,)."""
@@ -418,19 +501,30 @@ class BeamModel:
         return matvec(end_transfer(es.L), FB).reshape(-1, 2, 6)
 
     def node_element_forces(self, es, u_struct, node):
-        """Sum over the elements at ``node`` of K_e u_e at that node (6,), global axes: N and N*m."""
+        """Sum over the elements at ``node`` (an index, or several coincident ones) of K_e u_e there (6,),
+        global axes: N and N*m."""
         ue = self.element_u(u_struct)
         out = np.zeros(6, dtype=np.result_type(ue, es.Ke))
         for end in (0, 1):
-            ks = np.flatnonzero(self.elements[:, end] == node)
+            ks = np.flatnonzero(np.isin(self.elements[:, end], node))
             if ks.size:
                 out = out + np.einsum("kij,kj->i", es.Ke[ks, 6 * end:6 * end + 6, :], ue[ks])
         return out
 
-    def root_reaction(self, es, u_struct, f_struct):
-        """Support reaction on the structure at the clamp (6,) global [Fx, Fy, Fz, Mx, My, Mz]."""
+    @property
+    def root_nodes(self):
+        """The clamp node and the nodes joined to it (node_b of its joints: coincident, one support)."""
         c = self.layout.clamp
-        return self.node_element_forces(es, u_struct, c) - np.asarray(f_struct)[6 * c:6 * c + 6]
+        if any(a == c for a, _ in self.links):
+            raise ValueError(f"layout: a rigid link hangs on the clamp node {c}: its root_reaction would need the "
+                             f"link's arm (not supported; hang it on a node next to the clamp)")
+        return np.array([c] + [b for a, b, *_ in self.joints if a == c], dtype=np.int64)
+
+    def root_reaction(self, es, u_struct, f_struct):
+        """Support reaction on the structure at the clamp (6,) global [Fx, Fy, Fz, Mx, My, Mz] (with the
+        parts joined to the clamp node: the sum over ``root_nodes``)."""
+        f = np.asarray(f_struct).reshape(-1, 6)[self.root_nodes].sum(axis=0)
+        return self.node_element_forces(es, u_struct, self.root_nodes) - f
 
     def hinge_moment(self, es, u_struct, f_struct, hinge_axis):
         """Moment about the hinge axis carried by the fold spring/actuator, N*m.
