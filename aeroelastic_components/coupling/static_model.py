@@ -315,9 +315,13 @@ def point_factorisations(prob, name, definition):
 
 
 def build_problem(definition, points, rigid=False, geometry_partials=True, driver=None, reports=False,
-                  threads="auto"):
+                  threads="auto", mode="auto"):
     """An ``om.Problem`` with a ``StaticAeroelasticModel``, set up and with the points' flight values set.
 
+    mode    : OpenMDAO's derivative direction (``Problem.setup(mode=...)``): 'auto', 'fwd' or 'rev'.
+              'fwd' suits a problem that only runs the model: the coupled Newton solves are forward,
+              and OpenMDAO then builds no reverse transfers (their index arrays cost in proportion to
+              the connected variables' sizes)
     threads : "auto" applies ``thread_pools.choose(definition.n_boxes)`` to this process (BLAS at one
               thread, numba's count by model size; the user's environment variables win), a
               ``thread_pools.ThreadPolicy`` applies that one, None leaves the thread pools alone
@@ -332,7 +336,7 @@ def build_problem(definition, points, rigid=False, geometry_partials=True, drive
                                                              geometry_partials=geometry_partials), promotes=["*"])
     if driver is not None:
         prob.driver = driver
-    prob.setup()
+    prob.setup(mode=mode)
     set_flight_points(prob, points)
     return prob
 
