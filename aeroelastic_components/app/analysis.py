@@ -144,7 +144,7 @@ def run_static(model, alpha_deg=None, mach=None, altitude=None, q=None, cant_deg
     policy = thread_pools.choose(d.n_boxes, blas=blas_threads, numba=numba_threads)
     with thread_pools.limited(policy):
         t0 = time.perf_counter()
-        prob = build_problem(d, [point], rigid=rigid, geometry_partials=False, threads=None, mode="fwd")
+        prob = build_problem(d, [point], rigid=rigid, geometry_partials=False, threads=None, analysis_only=True)
         converged, message = True, ""
         try:
             prob.run_model()

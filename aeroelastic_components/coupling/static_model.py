@@ -315,13 +315,14 @@ def point_factorisations(prob, name, definition):
 
 
 def build_problem(definition, points, rigid=False, geometry_partials=True, driver=None, reports=False,
-                  threads="auto", mode="auto"):
+                  threads="auto", analysis_only=False):
     """An ``om.Problem`` with a ``StaticAeroelasticModel``, set up and with the points' flight values set.
 
-    mode    : OpenMDAO's derivative direction (``Problem.setup(mode=...)``): 'auto', 'fwd' or 'rev'.
-              'fwd' suits a problem that only runs the model: the coupled Newton solves are forward,
-              and OpenMDAO then builds no reverse transfers (their index arrays cost in proportion to
-              the connected variables' sizes)
+    analysis_only : True for a problem that only runs the model (``run_model``; no driver, and its
+              ``compute_totals`` / ``check_totals`` raise): it is set up in OpenMDAO's 'fwd' mode (the
+              Newton solves are forward; no reverse transfers, whose index arrays cost in proportion to
+              the connected variables' sizes), and only the components a nonlinear solver linearises
+              declare partials (``_analysis_partials``)
     threads : "auto" applies ``thread_pools.choose(definition.n_boxes)`` to this process (BLAS at one
               thread, numba's count by model size; the user's environment variables win), a
               ``thread_pools.ThreadPolicy`` applies that one, None leaves the thread pools alone
@@ -329,6 +330,8 @@ def build_problem(definition, points, rigid=False, geometry_partials=True, drive
     names = [pt.name for pt in points]
     if len(set(names)) != len(names):
         raise ValueError(f"build_problem: flight point names must differ, got {names}")
+    if analysis_only and driver is not None:
+        raise ValueError("build_problem: analysis_only=True runs the model alone; give no driver")
     if threads is not None:
         thread_pools.apply(_thread_policy(threads, definition))
     prob = om.Problem(comm=openmdao_adapter.problem_comm(), reports=reports)
@@ -336,9 +339,38 @@ def build_problem(definition, points, rigid=False, geometry_partials=True, drive
                                                              geometry_partials=geometry_partials), promotes=["*"])
     if driver is not None:
         prob.driver = driver
-    prob.setup(mode=mode)
+    prob.setup(mode="fwd" if analysis_only else "auto")
+    if analysis_only:
+        _analysis_partials(prob.model)
+        prob.compute_totals = prob.check_totals = _refuse_partials("build_problem")
     set_flight_points(prob, points)
     return prob
+
+
+def _analysis_partials(model):
+    """Before final_setup: the components of ``model`` that no nonlinear solver linearises (those
+    outside every group solved by other than NonlinearRunOnce: the geometry, sections, mass and each
+    point's functionals, loads and stresses after its coupled loop) declare no partials, and raise
+    if asked for them (check_partials). A run_model never linearises them; their sub-Jacobians
+    would be built for nothing. Total derivatives across them would be silently zero, hence the
+    problem's compute_totals raises (build_problem)."""
+    solved = [g.pathname + "." for g in model.system_iter(recurse=True, typ=om.Group)
+              if not isinstance(g.nonlinear_solver, (om.NonlinearRunOnce, type(None)))]
+    for comp in model.system_iter(recurse=True, typ=om.ExplicitComponent):
+        if not any(comp.pathname.startswith(p) for p in solved):
+            comp.declare_partials = _no_partials
+            comp.compute_partials = _refuse_partials(comp.pathname)
+
+
+def _no_partials(*args, **kwargs):
+    """declare_partials of a component built by build_problem(analysis_only=True) outside the solved loops."""
+
+
+def _refuse_partials(name):
+    def refuse(*args, **kwargs):
+        raise RuntimeError(f"{name}: built with build_problem(analysis_only=True), which declares no partials "
+                           f"outside the coupled loops; build the problem without it for derivatives")
+    return refuse
 
 
 def _thread_policy(threads, definition):

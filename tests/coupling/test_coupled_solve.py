@@ -1,5 +1,6 @@
 """Coupled static aeroelastic solve: convergence, solver agreement, limits, hinge equilibrium."""
 import numpy as np
+import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
@@ -175,3 +176,23 @@ def test_nonlinear_block_gauss_seidel_on_the_deformed_fold(cant):
     d = replace(d, solver=replace(d.solver, coupling="nonlinear", nonlinear_solver="nlbgs"))
     prob = _run(d, FlightPoint("p", 3.0, 0.4, q=11348.4))
     assert prob.get_val("p.max_translation")[0] > 0.1
+
+
+@pytest.mark.parametrize("coupling", ["linear", "nonlinear"])
+def test_analysis_only_problem_gives_the_same_outputs(coupling):
+    # analysis_only changes what is set up (fwd mode, no partials outside the coupled loop), not the
+    # arithmetic of a run: the same operations on the same numbers, so the outputs are bit-identical
+    d = small_definition(cant=45.0, coupling=coupling)
+    ref = _run(d)
+    prob = build_problem(d, [CASE3], geometry_partials=False, analysis_only=True)
+    prob.run_model()
+    for key in OUTPUTS:
+        assert np.array_equal(prob.get_val(f"p.{key}"), ref.get_val(f"p.{key}")), key
+    assert _newton_iterations(prob) == _newton_iterations(ref)
+    # the stresses lie outside the coupled loop: no partials; totals across them would be zero, so refused
+    with pytest.raises(RuntimeError, match="analysis_only"):
+        prob.compute_totals(["p.failure"], ["t_skin"])
+    with pytest.raises(RuntimeError, match="analysis_only"):
+        prob.check_partials(includes=["*stress*"], out_stream=None)
+    with pytest.raises(ValueError, match="driver"):
+        build_problem(d, [CASE3], analysis_only=True, driver=om.ScipyOptimizeDriver())
