@@ -92,7 +92,7 @@ def run_paper_cases(out_dir="paper_cases", quick=False, model_path=None, progres
     for k, (es, boxes) in enumerate(models):
         d = model_definition(base, es, boxes)
         t0 = time.perf_counter()
-        prob = build_problem(d, [cases[0][2]], geometry_partials=False)
+        prob = build_problem(d, [cases[0][2]], geometry_partials=False, analysis_only=True)
         prob.add_recorder(StudyRecorder(str(out_dir / f"cases_{es}m_{boxes}.sql")))
         prob.recording_options["includes"] = RECORDED
         for system in prob.model.system_iter(recurse=True, include_self=True):
