@@ -352,13 +352,16 @@ def _analysis_partials(model):
     outside every group solved by other than NonlinearRunOnce: the geometry, sections, mass and each
     point's functionals, loads and stresses after its coupled loop) declare no partials, and raise
     if asked for them (check_partials). A run_model never linearises them; their sub-Jacobians
-    would be built for nothing. Total derivatives across them would be silently zero, hence the
-    problem's compute_totals raises (build_problem)."""
+    would be built for nothing. A component with a ``no_partials`` attribute gets it True and then
+    skips building its sparsity patterns as well. Total derivatives across them would be silently
+    zero, hence the problem's compute_totals raises (build_problem)."""
     solved = [g.pathname + "." for g in model.system_iter(recurse=True, typ=om.Group)
               if not isinstance(g.nonlinear_solver, (om.NonlinearRunOnce, type(None)))]
     for comp in model.system_iter(recurse=True, typ=om.ExplicitComponent):
         if not any(comp.pathname.startswith(p) for p in solved):
             comp.declare_partials = _no_partials
+            if hasattr(comp, "no_partials"):
+                comp.no_partials = True
             comp.compute_partials = _refuse_partials(comp.pathname)
 
 

@@ -18,7 +18,11 @@ class BeamStress(om.ExplicitComponent):
     Inputs: element_loads (n_elem, 2, 6) from BeamInternalLoads; A, I1, I2, I12 (n_elem,);
     recovery data rec_* (n_elem, n_points) (from WingBoxSection, or ``stress.pbeam_recovery``).
     Output: von_mises (n_elem, 2, n_points) Pa. Analytic partials (block sparse).
+    ``no_partials`` (set by build_problem(analysis_only=True) when no solver linearises this
+    component): setup_partials builds and declares no sparsity.
     """
+
+    no_partials = False
 
     def initialize(self):
         self.options.declare("n_elem", types=int, desc="number of beam elements")
@@ -35,6 +39,8 @@ class BeamStress(om.ExplicitComponent):
         self.add_output("von_mises", shape=(ne, 2, npt), units="Pa", desc="von Mises stress at recovery points")
 
     def setup_partials(self):
+        if self.no_partials:
+            return
         ne, npt = self.options["n_elem"], self.options["n_points"]
         out = np.arange(ne * 2 * npt).reshape(ne, 2, npt)
         # CSR (csr_partial.CsrPartial): the failure adjoint applies them (a compiled sparse product

@@ -28,7 +28,11 @@ class BeamInternalLoads(om.ExplicitComponent):
 
     Partials: u_struct, f_struct, section properties and hinge_axis analytic; x_struct0 by
     element-level complex step (exact).
+    ``no_partials`` (set by build_problem(analysis_only=True) when no solver linearises this
+    component): setup_partials builds and declares no sparsity.
     """
+
+    no_partials = False
 
     def initialize(self):
         self.options.declare("layout", types=BeamLayout, desc="beam topology")
@@ -59,6 +63,14 @@ class BeamInternalLoads(om.ExplicitComponent):
         m, lay = self.model, self.options["layout"]
         ne, nn = lay.n_elements, lay.n_nodes
         els = m.elements
+        # root element and end at the clamp (compute reads the root bending moment there)
+        c = lay.clamp
+        hits = np.argwhere(els == c)
+        self._root_e, self._root_end = int(hits[0, 0]), int(hits[0, 1])
+        base = 12 * self._root_e + 6 * self._root_end
+        self._rbm_idx = base + np.array([4, 5])
+        if self.no_partials:
+            return
         out_rows = np.arange(12 * ne).reshape(ne, 12)
         self._xcols = np.concatenate([3 * els[:, :1] + np.arange(3), 3 * els[:, 1:] + np.arange(3)], axis=1)
         # CSR (csr_partial.CsrPartial): every adjoint of a stress, root or hinge response applies these
@@ -71,12 +83,6 @@ class BeamInternalLoads(om.ExplicitComponent):
         }
         for wrt in ("u_struct", "x_struct0") + PROP_ORDER:
             self.declare_partials("element_loads", wrt, val=self._csr["props" if wrt in PROP_ORDER else wrt].matrix())
-        # root element and end at the clamp
-        c = lay.clamp
-        hits = np.argwhere(els == c)
-        self._root_e, self._root_end = int(hits[0, 0]), int(hits[0, 1])
-        base = 12 * self._root_e + 6 * self._root_end
-        self._rbm_idx = base + np.array([4, 5])
         # nodal element-force sums at the clamp (and hinge node b)
         self._node = {"root": self._node_patterns(c)}
         for tgt in ("u_struct", "x_struct0") + PROP_ORDER:
