@@ -32,7 +32,6 @@ except ImportError:    # OpenMDAO < 3.40 (no subjacobian classes): the contract 
     DenseSubjac = DiagonalSubjac = SparseSubjac = Subjac = None
 from openmdao.solvers.solver import BlockLinearSolver, LinearSolver, NonlinearSolver, Solver
 from openmdao.utils import mpi as openmdao_mpi
-from openmdao.utils import reports_system
 from openmdao.vectors.vector import Vector
 
 OPENMDAO_VERSION = tuple(int(p) for p in openmdao.__version__.split(".")[:2])
@@ -43,9 +42,8 @@ class Internal(NamedTuple):
 
     owner: the class that defines it (None if this OpenMDAO has no such class); name: the attribute; kind: 'method' (a function of the class,
     ``params`` the names of its first parameters after self), 'attribute' (set on an instance, checked
-    on a set-up and run object), 'class' (an importable class, ``owner`` its module path as a str),
-    'function' (a module-level function, ``owner`` its module path as a str, ``params`` its first
-    parameters); used_by: the adapter name that uses it (named in the contract test's failure message)."""
+    on a set-up and run object), 'class' (an importable class, ``owner`` its module path as a str);
+    used_by: the adapter name that uses it (named in the contract test's failure message)."""
     owner: object
     name: str
     kind: str
@@ -130,9 +128,8 @@ INTERNALS = (
     Internal(om.DOEDriver, "_color", "attribute", "DOEDriverHooks.case_color"),
     Internal(om.SqliteRecorder, "_initialize_database", "method", "SqliteRecorderHooks (on_database)",
              ("comm",)),
-    # --- communicators, start-up
+    # --- communicators
     Internal("openmdao.utils.mpi", "FakeComm", "class", "problem_comm"),
-    Internal("openmdao.utils.reports_system", "_load_report_plugins", "function", "load_report_plugins", ()),
 )
 """Every OpenMDAO internal used by this module (checked by tests/solvers/test_openmdao_contract.py)."""
 
@@ -145,21 +142,6 @@ def problem_comm():
     initialises MPI whenever mpi4py is installed and OPENMDAO_USE_MPI is unset: about a third of a
     second in every serial process, once."""
     return None if openmdao_mpi.MPI is not None else openmdao_mpi.FakeComm()
-
-
-def load_report_plugins():
-    """OpenMDAO's one-time start-up of its report system: the first ``om.Problem()`` of a process reads
-    the 'openmdao_report' entry points of every installed distribution and imports the report modules
-    they name (``openmdao.visualization.*``). Called once when this module is imported (imports this
-    package pays, like ``common.numba_registries`` for numba's), so that building the first problem
-    does not; later calls and OpenMDAO's own are no-ops. An OpenMDAO without it (the contract test
-    names it) leaves that start-up to its first problem."""
-    load = getattr(reports_system, "_load_report_plugins", None)
-    if load is not None:
-        load()
-
-
-load_report_plugins()
 
 
 # ---- systems ---------------------------------------------------------------------------------------

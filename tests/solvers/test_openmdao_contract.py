@@ -14,7 +14,6 @@ uses one.
    openmdao.utils.assert_utils and openmdao.utils.mpi. Our own private names must not collide.
 """
 import ast
-import importlib
 import inspect
 import pathlib
 
@@ -133,14 +132,6 @@ def test_internal_exists_as_expected(internal, request):
         except ImportError:
             module = None
         assert isinstance(getattr(module, internal.name, None), type), f"{_where(internal)}: no such class"
-        return
-    if internal.kind == "function":
-        module = importlib.import_module(internal.owner)
-        fn = getattr(module, internal.name, None)
-        assert callable(fn), f"{_where(internal)}: removed (no function)"
-        params = list(inspect.signature(fn).parameters)
-        assert tuple(params[:len(internal.params)]) == internal.params, \
-            f"{_where(internal)}: signature changed to {tuple(params)}, expected {internal.params} first"
         return
     owner = internal.owner
     assert owner is not None, f"{_where(internal)}: its owner class is missing (see the 'class' entries)"
