@@ -2,8 +2,9 @@
 
 The same model as ``aircraft_analysis.trim_model`` builds for the trim kernel (the surfaces' lattice,
 one spline per surface to its beam chain, the controls as boxes rotating about the leading edge of their
-first chordwise row), here as a ``coupling.coupled.StaticAeroelasticPoint`` on the ``BeamLayout`` of its
-FrameGraph (``structures.frame_layout``): analytic totals, Newton, the components' outputs. Restrained
+first chordwise row), here as an ``AircraftDefinition`` (``aircraft_definition``) on the ``BeamLayout`` of
+its FrameGraph (``structures.frame_layout``) for ``build_problem``: the same StaticAeroelasticModel and
+flight points as the wing + winglet (several points, lift trim, drivers), analytic totals, Newton. Restrained
 only (SPCs, no SUPORT): the angle of attack and the control deflections are the [trim]'s fixed values,
 every other variable must be zero (the coupled point has no rates or accelerations).
 
@@ -16,15 +17,16 @@ import math
 import time
 
 import numpy as np
-import openmdao.api as om
 
+from aeroelastic_components.aerodynamics.aero_monitor import AeroMonitor
 from aeroelastic_components.aerodynamics.box_set import BoxSet
 from aeroelastic_components.aerodynamics.control_surface import ControlSurface
-from aeroelastic_components.app.aircraft_analysis import control_boxes
+from aeroelastic_components.app.aircraft_analysis import control_boxes, surface_boxes
 from aeroelastic_components.app.model_file import ModelFileError
-from aeroelastic_components.coupling.coupled import CouplingOptions, StaticAeroelasticPoint
+from aeroelastic_components.coupling.aircraft_definition import AircraftDefinition
+from aeroelastic_components.coupling.coupled import CouplingOptions
+from aeroelastic_components.coupling.static_model import FlightPoint, build_problem
 from aeroelastic_components.geometry.lifting_surface import lattice_grids
-from aeroelastic_components.structures.beam_element import PROP_ORDER
 from aeroelastic_components.structures.frame_layout import frame_layout
 
 
@@ -49,8 +51,12 @@ def _check_restrained(model):
     return methods.pop()[0]
 
 
-def coupled_point(model, solver=None):
-    """(om.Problem set up with the point 'point' and its inputs set, its FrameLayout, AeroLayout, x_aero0)."""
+def aircraft_definition(model, solver=None):
+    """The ``coupling.aircraft_definition.AircraftDefinition`` of a restrained AircraftModelFile (for
+    ``build_problem``): its lattice, the FrameLayout of its graph with one spline per surface, its
+    controls (boxes rotating about the leading edge of their first chordwise row; the [trim]'s fixed
+    deflections as the points' defaults), its aero monitors and reference values. ModelFileError for a
+    model the coupled groups do not run (``_check_restrained``)."""
     method = _check_restrained(model)
     ref = model.reference
     layout, x0 = lattice_grids(model.surfaces, ref["symmetric"])
@@ -60,37 +66,34 @@ def coupled_point(model, solver=None):
     for spec in model.controls:
         boxes, p0, p1 = control_boxes(spec, model.surfaces, layout, x0)
         controls.append(ControlSurface(spec.name, BoxSet(spec.name, boxes=tuple(int(b) for b in boxes)), p0, p1 - p0))
-    so = solver or CouplingOptions(coupling="linear", transfer=method, linear_solver="direct")
-    q = model.trim.q
-    cpl = dict(aero_layout=layout, beam_layout=fl.layout, material=fl.material, solver=so,
-               symmetric=bool(ref["symmetric"]), s_ref=float(ref["area"]), c_ref=float(ref["chord"]),
-               load_ref=float(max(q, 1.0) * ref["area"]), length_ref=float(ref["span"]),
-               x_aero0_ref=x0, x_struct0_ref=fl.x_struct0, orientation=fl.orientation,
-               geometry_partials=False, control_surfaces=tuple(controls))
-    prob = om.Problem(reports=False)
-    prob.model.add_subsystem("point", StaticAeroelasticPoint(coupling=cpl, flight_input="q", stress=False),
-                             promotes_inputs=["x_aero0", "x_struct0", *PROP_ORDER])
-    prob.model.set_input_defaults("x_struct0", fl.x_struct0, units="m")
-    prob.model.set_input_defaults("x_aero0", x0, units="m")
-    prob.setup()
-    for k in PROP_ORDER:
-        prob.set_val(k, fl.section[k])
+    monitors = []
+    for m in model.monitors:
+        if m.kind == "aero":
+            boxes = np.concatenate([surface_boxes(layout, s) for s in model.surfaces if s.name in m.surfaces])
+            monitors.append(AeroMonitor(m.name, BoxSet(m.name, boxes=tuple(int(b) for b in boxes)), m.point, m.axes))
     fixed = dict(model.trim.fixed)
-    prob.set_val("point.alpha", math.degrees(fixed.get("ANGLEA", 0.0)), units="deg")
-    for c in controls:
-        prob.set_val(f"point.delta_{c.name}", math.degrees(fixed.get(c.name, 0.0)), units="deg")
-    prob.set_val("point.mach", model.trim.mach)
-    prob.set_val("point.q", q, units="Pa")
-    prob.set_val("point.moment_ref", np.asarray(ref["point"], dtype=float), units="m")
-    return prob, fl, layout, x0
+    return AircraftDefinition(
+        aero_layout=layout, x_aero0=x0, frame=fl, s_ref=float(ref["area"]), c_ref=float(ref["chord"]),
+        length_ref=float(ref["span"]), moment_ref=tuple(float(v) for v in ref["point"]),
+        solver=solver or CouplingOptions(coupling="linear", transfer=method, linear_solver="direct"),
+        symmetric=bool(ref["symmetric"]), control_surfaces=tuple(controls), aero_monitors=tuple(monitors),
+        deflections_deg=tuple((c.name, math.degrees(fixed.get(c.name, 0.0))) for c in controls))
+
+
+def trim_flight_point(model, name="point"):
+    """The model's [trim] as a FlightPoint ``name``: alpha = ANGLEA (deg), its Mach and q."""
+    return FlightPoint(name, math.degrees(dict(model.trim.fixed).get("ANGLEA", 0.0)), mach=model.trim.mach,
+                       q=model.trim.q)
 
 
 def run_aircraft_coupled(model):
     """Run the restrained model through the coupled point; the results dict of ``aeroelastic static
     --coupled --json`` (``wall_time`` covers building and solving)."""
     t0 = time.perf_counter()
-    prob, fl, layout, _ = coupled_point(model)
+    d = aircraft_definition(model)
+    prob = build_problem(d, [trim_flight_point(model)], geometry_partials=False, threads=None)
     prob.run_model()
+    fl, layout = d.frame, d.aero_layout
     wall = time.perf_counter() - t0
     u = prob.get_val("point.u_struct").reshape(-1, 6)
     return {"kind": "aircraft_coupled", "mach": model.trim.mach, "q": model.trim.q,

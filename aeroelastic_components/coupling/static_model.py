@@ -23,6 +23,7 @@ from aeroelastic_components.common.atmosphere import H_MAX, dynamic_pressure, is
 from aeroelastic_components.common.input_checks import number_in
 from aeroelastic_components.coupling.coupled import CouplingOptions, StaticAeroelasticPoint
 from aeroelastic_components.common.flight_conditions import ALPHA_RANGE_DEG, Q_RANGE_PA
+from aeroelastic_components.coupling.aircraft_definition import AircraftDefinition
 from aeroelastic_components.geometry.folding_wing import FoldingWing
 from aeroelastic_components.geometry.planform import BeamMesh, WingletPlanform, WingPlanform
 from aeroelastic_components.geometry.wing_geometry import WingGeometry
@@ -231,10 +232,12 @@ class StaticAeroelasticModel(om.Group):
     Design inputs (promoted): ``twist_cp`` (deg), ``cant``, ``winglet_twist``, ``winglet_toe``
     (deg), and for the wing box ``t_skin``, ``t_spar`` (n_elem,) m. Each point's variables are
     under its name: ``<point>.alpha``, ``<point>.CL``, ``<point>.hinge_moment``, ...
+    An ``AircraftDefinition`` (a restrained version-2 aircraft) brings its own fixed geometry and the
+    section properties ``A``, ``I1``, ... (n_el,) as design inputs (``AircraftDefinition.add_shared_subsystems``).
     """
 
     def initialize(self):
-        self.options.declare("definition", types=ModelDefinition, desc="the model")
+        self.options.declare("definition", types=(ModelDefinition, AircraftDefinition), desc="the model")
         self.options.declare("points", types=(list, tuple), desc="FlightPoint per flight condition")
         self.options.declare("rigid", types=bool, default=False, desc="aerodynamics only")
         self.options.declare("geometry_partials", types=bool, default=True,
@@ -242,6 +245,12 @@ class StaticAeroelasticModel(om.Group):
 
     def setup(self):
         d = self.options["definition"]
+        if isinstance(d, AircraftDefinition):
+            self.folding_wing = None
+            coupling, shared, stress = d.add_shared_subsystems(self, self.options["rigid"],
+                                                               self.options["geometry_partials"])
+            self._add_points(d, coupling, shared, d.s_ref, d.length_ref, stress)
+            return
         geo = d.folding_wing()
         self.folding_wing = geo
         bl, al = geo.beam_layout, geo.aero_layout
@@ -278,13 +287,17 @@ class StaticAeroelasticModel(om.Group):
         shared = ["x_aero0"] + (["hinge_point", "hinge_axis"] if has_hinge else [])
         if not self.options["rigid"]:
             shared += ["x_struct0", *PROP_ORDER, *REC_KEYS]
+        self._add_points(d, coupling, shared, d.wing.area, d.wing.semi_span, True)
+
+    def _add_points(self, d, coupling, shared, area, length, stress):
+        """One StaticAeroelasticPoint per flight point; area (m^2) and length (m) scale the solver norms."""
         for pt in self.options["points"]:
             # load scale q S and length scale (semi-span) of the point for the solver norms
             q = pt.q if pt.q is not None else dynamic_pressure(isa(pt.altitude)[1], pt.mach)
-            load_ref = float(max(q, 1.0) * d.wing.area)
+            load_ref = float(max(q, 1.0) * area)
             self.add_subsystem(pt.name, StaticAeroelasticPoint(
-                coupling=dict(coupling, load_ref=load_ref, length_ref=float(d.wing.semi_span)),
-                flight_input="q" if pt.q is not None else "altitude",
+                coupling=dict(coupling, load_ref=load_ref, length_ref=float(length)),
+                flight_input="q" if pt.q is not None else "altitude", stress=stress,
                 safety_factor=float(d.safety_factor), trim=pt.lift_target is not None,
                 aero_monitors=tuple(d.aero_monitors), beam_monitors=tuple(d.beam_monitors),
                 deflections_deg=tuple(d.deflections_deg)),
