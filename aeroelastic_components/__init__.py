@@ -28,7 +28,8 @@ light):
   trim: ``trim_splines``
 - Nastran bulk data out: ``sol144_deck``, ``static_deck`` (a wing + winglet model), ``general_deck`` (a
   version-2 model); a deck run as ``aeroelastic nastran`` does: ``run_deck``
-- version-2 (general) models: ``parse_model_v2``, ``AircraftModelFile``; trimmed: ``run_aircraft``
+- version-2 (general) models: ``parse_model_v2``, ``AircraftModelFile``; trimmed: ``run_aircraft``; restrained
+  through ``build_problem``: ``aircraft_definition`` (an ``AircraftDefinition``)
 """
 import importlib
 
@@ -38,7 +39,8 @@ _PUBLIC = {
     "load_model": "app.model_file", "ModelFileError": "app.model_file",
     "ModelDefinition": "coupling.static_model", "FlightPoint": "coupling.static_model",
     "build_problem": "coupling.static_model", "set_flight_points": "coupling.static_model",
-    "StaticAeroelasticModel": "coupling.static_model",
+    "StaticAeroelasticModel": "coupling.static_model", "AircraftDefinition": "coupling.aircraft_definition",
+    "aircraft_definition": "app.aircraft_coupled",
     "CouplingOptions": "coupling.coupled", "StaticAeroelasticPoint": "coupling.coupled",
     "AeroelasticCoupling": "coupling.coupled",
     "run_static": "app.analysis", "format_summary": "app.analysis",

@@ -331,6 +331,9 @@ def build_problem(definition, points, rigid=False, geometry_partials=True, drive
                   threads="auto"):
     """An ``om.Problem`` with a ``StaticAeroelasticModel``, set up and with the points' flight values set.
 
+    definition : a ``ModelDefinition`` (wing + winglet) or an ``AircraftDefinition`` (a restrained
+              version-2 aircraft, ``app.aircraft_coupled.aircraft_definition``)
+
     threads : "auto" applies ``thread_pools.choose(definition.n_boxes)`` to this process (BLAS at one
               thread, numba's count by model size; the user's environment variables win), a
               ``thread_pools.ThreadPolicy`` applies that one, None leaves the thread pools alone

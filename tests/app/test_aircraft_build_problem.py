@@ -130,3 +130,28 @@ def test_build_problem_refuses_a_free_flying_v2_model_by_name(kinked):
                                             suport=[Constraint(g.node_ids[0], "35")]))
     with pytest.raises(ModelFileError, match="suport: a free-flying model"):
         build_problem(aircraft_definition(free), [FlightPoint("p", 3.0, 0.4, q=Q)], threads=None)
+
+
+def test_a_doe_driver_with_a_recorder_sweeps_a_control_deflection(tmp_path):
+    import openmdao.api as om
+    model = small_kinked()
+    points = [FlightPoint("p", 4.0, 0.4, q=Q)]
+    cases = [[("p.delta_AILERON", v)] for v in (0.0, 1.0, 3.0)]
+    driver = om.DOEDriver(om.ListGenerator(cases))
+    driver.add_recorder(om.SqliteRecorder(str(tmp_path / "cases.sql")))
+    driver.recording_options["includes"] = ["p.lift"]
+    prob = build_problem(aircraft_definition(model), points, driver=driver, geometry_partials=False, threads=None)
+    prob.model.add_design_var("p.delta_AILERON", units="deg")
+    prob.model.add_objective("p.lift")
+    prob.setup()
+    set_flight_points(prob, points)
+    prob.run_driver()
+    prob.cleanup()
+    reader = om.CaseReader(str(tmp_path / "cases.sql"))
+    lifts = [reader.get_case(c).get_val("p.lift")[0] for c in reader.list_cases("driver", out_stream=None)]
+    # the linear coupling with the control's first-order normalwash (control_surface.py) is linear in
+    # the deflection at fixed alpha: a 2 deg step adds twice a 1 deg step's lift (round-off of the
+    # direct solves ~1e-14 of the lift, over an increment ~1e-1 of it; each case's Newton stops at a
+    # relative load imbalance 1e-7: 1e-6 of the increment)
+    assert len(lifts) == 3 and lifts[2] > lifts[1] > lifts[0]
+    assert lifts[2] - lifts[1] == pytest.approx(2.0 * (lifts[1] - lifts[0]), rel=1e-6)
