@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from openmdao.utils.assert_utils import assert_check_totals
 
-from aeroelastic_components.app.aircraft_analysis import trim_model
+from aeroelastic_components.app.aircraft_analysis import monitor_loads, trim_model
 from aeroelastic_components.app.aircraft_coupled import aircraft_definition, run_aircraft_coupled
 from aeroelastic_components.app.model_file import ModelFileError, load_model
 from aeroelastic_components.app.model_file_v2 import parse_model_v2
@@ -46,7 +46,8 @@ def _kernel(model, trim, alpha_deg, q):
     a = np.radians(alpha_deg)
     res = trim.solve(q * np.cos(a), {v: 0.0 for v in trim.variables} | {"ANGLEA": np.sin(a)})
     lift = res.resultants["aero"][:3] @ np.array([-np.sin(a), 0.0, np.cos(a)]) / np.cos(a)
-    return lift, res.coefficients["CMY"], res.u / np.cos(a)
+    return lift, res.coefficients["CMY"], res.u / np.cos(a), \
+        {k: np.array(v) / np.cos(a) for k, v in monitor_loads(model, trim, res).items()}
 
 
 def test_two_flight_points_equal_the_single_point_and_the_kernel(kinked):
@@ -65,13 +66,16 @@ def test_two_flight_points_equal_the_single_point_and_the_kernel(kinked):
         <= 1e-12 * np.max(np.abs(u_single))
     trim = trim_model(kinked)
     for pt in points:
-        lift_k, cm_k, u_k = _kernel(kinked, trim, pt.alpha_deg, pt.q)
+        lift_k, cm_k, u_k, monitors_k = _kernel(kinked, trim, pt.alpha_deg, pt.q)
         u_c = prob.get_val(f"{pt.name}.u_struct")
         # round-off of the same linear equations solved in two orders (test_aircraft_coupled.py: lift
         # 4e-14, CM 1e-12, displacements 1e-11 of the largest); 1e-10 is the issue's bound
         assert prob.get_val(f"{pt.name}.lift")[0] == pytest.approx(lift_k, rel=1e-10)
         assert prob.get_val(f"{pt.name}.CM")[0] == pytest.approx(cm_k, rel=1e-10)
         assert np.max(np.abs(u_c - u_k)) <= 1e-10 * np.max(np.abs(u_k))
+        # the winglet's aero monitor (MONPNT1-like) from the v2 file: the same boxes' loads
+        m_k, m_c = monitors_k["winglet_loads"], prob.get_val(f"{pt.name}.monitor_winglet_loads")
+        assert np.max(np.abs(m_c - m_k)) <= 1e-10 * np.max(np.abs(m_k))
     # the shared mass output of the structure: rho * sum(A L) of the 602 elements
     x, el = d.frame.x_struct0, d.frame.layout.elements
     mass = d.frame.material.rho * np.sum(d.frame.section["A"] * np.linalg.norm(x[el[:, 1]] - x[el[:, 0]], axis=1))
@@ -91,7 +95,7 @@ def test_a_trimmed_point_balances_lift_to_its_target():
     assert alpha != pytest.approx(3.0, abs=0.1)   # it moved: the start value does not trim
     # the trimmed alpha is the kernel's too: its lift at that alpha is the target (the kernel's
     # round-off 1e-10, as above, + the trim's 1e-9)
-    lift_k, _, _ = _kernel(model, trim_model(model), alpha, Q)
+    lift_k = _kernel(model, trim_model(model), alpha, Q)[0]
     assert lift_k == pytest.approx(target, rel=2e-9)
 
 
