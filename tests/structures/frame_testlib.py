@@ -9,6 +9,26 @@ from tests.tolerances import gamma, lu_solve_bound
 STEEL = Material(E=210.0e9, G=81.0e9, nu=0.3, rho=7850.0, yield_stress=250.0e6, name="steel")
 
 
+# A T frame: inner wing root -> J, outer wing J -> tip (swept, dihedral), a boom aft and down from the
+# wing joint J (orientation v = +z), a fin on the boom end; sections (SECTION_KEYS), points (m), loads
+# (F N, M N m) per point. T_SEGMENTS: (start, end, section, orientation v); the tests add the material.
+T_WING = dict(A=0.012, I1=4.0e-5, I2=1.2e-5, I12=0.0, J=2.5e-5, shear_area_1=0.005, shear_area_2=0.004)
+T_OUTER = dict(A=0.008, I1=2.0e-5, I2=0.6e-5, I12=0.0, J=1.2e-5, shear_area_1=0.003, shear_area_2=0.0025)
+T_BOOM = dict(A=0.004, I1=3.0e-6, I2=5.0e-6, I12=0.0, J=6.0e-6, shear_area_1=0.002, shear_area_2=0.002)
+T_FIN = dict(A=0.005, I1=8.0e-6, I2=2.0e-6, I12=0.0, J=3.0e-6, shear_area_1=0.002, shear_area_2=0.0018)
+T_POINTS = {"root": (0.0, 0.0, 0.0), "J": (0.0, 6.0, 0.0), "tip": (0.5, 12.0, 0.4),
+            "boom": (5.0, 6.0, -0.6), "fin": (5.5, 6.0, 2.0)}
+T_LOADS = {"tip": (np.array([120.0, -60.0, 900.0]), np.array([40.0, -300.0, 25.0])),
+           "boom": (np.array([0.0, 80.0, -400.0]), np.array([0.0, 0.0, 0.0])),
+           "fin": (np.array([30.0, 250.0, 50.0]), np.array([-20.0, 10.0, 0.0]))}
+
+
+def t_segments(wing_material, boom_material):
+    """The T frame's segments (start, end, section, material, orientation v)."""
+    return [("root", "J", T_WING, wing_material, (1.0, 0.0, 0.0)), ("J", "tip", T_OUTER, wing_material, (1.0, 0.0, 0.0)),
+            ("J", "boom", T_BOOM, boom_material, (0.0, 0.0, 1.0)), ("boom", "fin", T_FIN, wing_material, (1.0, 0.0, 0.0))]
+
+
 def section_axes(e, v):
     """Element axes (x, y, z) of a straight segment along unit e with orientation vector v (CBEAM)."""
     y = np.asarray(v, dtype=float) - (np.asarray(v, dtype=float) @ e) * e

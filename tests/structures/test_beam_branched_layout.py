@@ -17,21 +17,13 @@ from aeroelastic_components.structures.frame_graph import (BeamChain, Constraint
 from aeroelastic_components.structures.frame_layout import frame_layout
 from aeroelastic_components.transfer import DisplacementTransfer, LoadTransfer
 from tests.coupling.branched_models import SPLINES, aircraft
-from tests.structures.frame_testlib import chains_from_segments, gamma, tree_closed_form
+from tests.structures.frame_testlib import (T_LOADS, T_POINTS, T_WING, chains_from_segments, gamma, t_segments,
+                                            tree_closed_form)
 from tests.tolerances import beam_solve_bound, equilibrium_bound, rel_tol
 
-WING = dict(A=0.012, I1=4.0e-5, I2=1.2e-5, I12=0.0, J=2.5e-5, shear_area_1=0.005, shear_area_2=0.004)
-OUTER = dict(A=0.008, I1=2.0e-5, I2=0.6e-5, I12=0.0, J=1.2e-5, shear_area_1=0.003, shear_area_2=0.0025)
-BOOM = dict(A=0.004, I1=3.0e-6, I2=5.0e-6, I12=0.0, J=6.0e-6, shear_area_1=0.002, shear_area_2=0.002)
-FIN = dict(A=0.005, I1=8.0e-6, I2=2.0e-6, I12=0.0, J=3.0e-6, shear_area_1=0.002, shear_area_2=0.0018)
-POINTS = {"root": (0.0, 0.0, 0.0), "J": (0.0, 6.0, 0.0), "tip": (0.5, 12.0, 0.4),
-          "boom": (5.0, 6.0, -0.6), "fin": (5.5, 6.0, 2.0)}
-# a T at J (inner wing, outer wing, a boom aft and down), the fin on a spring at the boom end
-SEGMENTS = [("root", "J", WING, AL2024, (1.0, 0.0, 0.0)), ("J", "tip", OUTER, AL2024, (1.0, 0.0, 0.0)),
-            ("J", "boom", BOOM, AL2024, (0.0, 0.0, 1.0)), ("boom", "fin", FIN, AL2024, (1.0, 0.0, 0.0))]
-LOADS = {"tip": (np.array([120.0, -60.0, 900.0]), np.array([40.0, -300.0, 25.0])),
-         "boom": (np.array([0.0, 80.0, -400.0]), np.array([0.0, 0.0, 0.0])),
-         "fin": (np.array([30.0, 250.0, 50.0]), np.array([-20.0, 10.0, 0.0]))}
+WING, POINTS, LOADS = T_WING, T_POINTS, T_LOADS
+# the T frame in one material (a BeamLayout has one), the fin on a spring at the boom end
+SEGMENTS = t_segments(AL2024, AL2024)
 FIN_AXIS, FIN_K = np.array([0.6, 0.0, 0.8]), 2.0e4
 
 
