@@ -49,7 +49,6 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from aeroelastic_components.aerodynamics.box_set import BoxSet
 from aeroelastic_components.aerodynamics.control_surface import ControlSurface
@@ -58,6 +57,7 @@ from aeroelastic_components.aerodynamics.box_geometry import (WEIGHTS_F, box_cor
 from aeroelastic_components.aerodynamics.lattice import check_mach, factorize_aic, influence_matrix, validate_aero_mesh
 from aeroelastic_components.aerodynamics.trailing_legs import check_lattice_options, trailing_nodes
 from aeroelastic_components.common.layout import AeroLayout
+from aeroelastic_components.solvers.block_gmres import lockstep_gmres
 from aeroelastic_components.structures.frame_graph import FrameModelError
 from aeroelastic_components.structures.frame_model import FrameModel
 from aeroelastic_components.structures.inertia_relief import InertiaRelief
@@ -66,6 +66,10 @@ from aeroelastic_components.transfer.transfer_matrix import BeamSplineOptions, s
 
 DENSE_BELOW = 1500
 """Box counts up to which the aeroelastic box-space matrix A - q C K^-1 B is formed densely (else GMRES)."""
+GMRES_RTOL = 1e-13
+"""GMRES's stopping test above dense_below: the relative residual of each column."""
+GMRES_MAXITER = 400
+"""The most GMRES steps (no restart) above dense_below; far from divergence a solve takes a few."""
 
 SPLINE_METHODS = ("beam_spline", "rigid_link", "rigid")
 SYMMETRIC_STATES = ("ANGLEA", "PITCH")
@@ -492,8 +496,7 @@ class StaticTrimModel:
         if lu is not None:
             gamma = sla.lu_solve(lu, rhs, check_finite=False)
         else:
-            gamma = np.column_stack([self._gmres(q, sla.lu_solve(self._A_lu, rhs[:, j], check_finite=False))
-                                     for j in range(rhs.shape[1])])
+            gamma = self._gmres(q, sla.lu_solve(self._A_lu, rhs, check_finite=False))
         qfull = np.zeros((self.frame.n_q, rhs.shape[1]))
         qfull[self.l_q] = self._K_lu.solve(q * (self.B_l @ gamma) + L_l)
         return gamma, qfull
@@ -511,8 +514,7 @@ class StaticTrimModel:
         if lu is not None:
             w_bar = sla.lu_solve(lu, rhs, trans=1, check_finite=False)
         else:
-            w_bar = np.column_stack([sla.lu_solve(self._A_lu, self._gmres(q, rhs[:, j], transposed=True), trans=1,
-                                                  check_finite=False) for j in range(rhs.shape[1])])
+            w_bar = sla.lu_solve(self._A_lu, self._gmres(q, rhs, transposed=True), trans=1, check_finite=False)
         l_bar = np.zeros((self.frame.n_q, rhs.shape[1]))
         l_bar[self.l_q] = self._K_lu.solve(Qb_l + self.C_l.T @ w_bar, trans="T")
         return w_bar, l_bar
@@ -525,19 +527,24 @@ class StaticTrimModel:
         return self._cache[q]
 
     def _gmres(self, q, b, transposed=False):
-        """x with (I - q A^-1 C_l K^-1 B_l) x = b (S x = A b), or transposed: (I - q B_l^T K^-T C_l^T A^-T) z = b
-        (S^T A^-T z = b); the same spectrum, so the same iteration counts."""
+        """x (n_b, m) with (I - q A^-1 C_l K^-1 B_l) x = b (S x = A b), or transposed: (I - q B_l^T K^-T C_l^T A^-T)
+        z = b (S^T A^-T z = b); the same spectrum, so the same iteration counts. The m columns advance in
+        lockstep (``lockstep_gmres``): one triangular solve with A's factors per step for all of them."""
         def mv(x):
             if transposed:
                 return x - q * (self.B_l.T @ self._K_lu.solve(self.C_l.T @ sla.lu_solve(self._A_lu, x, trans=1,
                                                                                         check_finite=False), trans="T"))
             return x - q * sla.lu_solve(self._A_lu, self.C_l @ self._K_lu.solve(self.B_l @ x), check_finite=False)
-        op = spla.LinearOperator((self.n_boxes,) * 2, matvec=mv, dtype=float)
-        x, info = spla.gmres(op, b, rtol=1e-13, atol=0.0, restart=200, maxiter=20)
-        res = np.linalg.norm(mv(x) - b)
-        if info != 0 or not res <= 1e-10 * np.linalg.norm(b) + 1e-300:
-            raise RuntimeError(f"static aeroelastic solve at q = {q:.6g} did not converge (GMRES info {info}, relative "
-                               f"residual {res / max(np.linalg.norm(b), 1e-300):.3g}); q may be near divergence")
+        b = np.asarray(b, dtype=float).reshape(self.n_boxes, -1)
+        x, _, converged = lockstep_gmres(mv, b, GMRES_RTOL, GMRES_MAXITER)
+        res = np.linalg.norm(mv(x) - b, axis=0)
+        bn = np.linalg.norm(b, axis=0)
+        bad = ~(converged & (res <= 1e-10 * bn + 1e-300))
+        if bad.any():
+            j = int(np.flatnonzero(bad)[0])
+            raise RuntimeError(f"static aeroelastic solve at q = {q:.6g} did not converge (GMRES, column {j}: relative "
+                               f"residual {res[j] / max(bn[j], 1e-300):.3g} after {GMRES_MAXITER} steps at most); q "
+                               f"may be near divergence")
         return x
 
     def rigid_body_equations(self, q, gamma):
