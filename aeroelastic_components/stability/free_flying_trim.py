@@ -489,17 +489,25 @@ class StaticTrimModel:
     def respond(self, q, W, L):
         """Restrained elastic response to columns of normalwash W (n_b, m) and q-dof loads L (n_q, m):
         Gamma (n_b, m) and q (n_q, m) with q = 0 at the SPC and SUPORT dofs (module docstring)."""
+        return self._respond(q, W, L)[:2]
+
+    def _respond(self, q, W, L, rigid=False):
+        """``respond``'s (Gamma, q) and, with rigid, the rigid circulation A^-1 W (else None); above
+        dense_below A^-1 W and GMRES's start A^-1 (W + C_l K^-1 L_l) share one triangular solve."""
         W = np.asarray(W, dtype=float).reshape(self.n_boxes, -1)
         L_l = np.asarray(L, dtype=float).reshape(self.frame.n_q, -1)[self.l_q]
         rhs = W + self.C_l @ self._K_lu.solve(L_l)
+        m = rhs.shape[1]
         lu = self._aeroelastic_lu(q)
         if lu is not None:
             gamma = sla.lu_solve(lu, rhs, check_finite=False)
+            gamma_r = sla.lu_solve(self._A_lu, W, check_finite=False) if rigid else None
         else:
-            gamma = self._gmres(q, sla.lu_solve(self._A_lu, rhs, check_finite=False))
-        qfull = np.zeros((self.frame.n_q, rhs.shape[1]))
+            z = sla.lu_solve(self._A_lu, np.hstack([rhs, W]) if rigid else rhs, check_finite=False)
+            gamma, gamma_r = self._gmres(q, z[:, :m]), (z[:, m:] if rigid else None)
+        qfull = np.zeros((self.frame.n_q, m))
         qfull[self.l_q] = self._K_lu.solve(q * (self.B_l @ gamma) + L_l)
-        return gamma, qfull
+        return gamma, qfull, gamma_r
 
     def respond_adjoint(self, q, G_bar, Q_bar):
         """Transpose of ``respond``'s linear map (W, L) -> (Gamma, q): for seeds G_bar (n_b, m) on Gamma
@@ -522,8 +530,7 @@ class StaticTrimModel:
     def columns(self, q):
         """Per column (variables + constant): elastic Gamma (n_b, m+1), q (n_q, m+1), rigid Gamma; cached."""
         if q not in self._cache:
-            gamma, qfull = self.respond(q, self.W, self.L)
-            self._cache = {q: (gamma, qfull, sla.lu_solve(self._A_lu, self.W, check_finite=False))}
+            self._cache = {q: self._respond(q, self.W, self.L, rigid=True)}
         return self._cache[q]
 
     def _gmres(self, q, b, transposed=False):
@@ -596,9 +603,9 @@ class StaticTrimModel:
             if inc.shape != (self.n_boxes,) or not np.all(np.isfinite(inc)):
                 raise TrimInputError(f"incidence must be a finite array of shape ({self.n_boxes},) rad")
             w_c = self.W[:, -1] + self.incidence - inc
-            g_c, q_c = self.respond(q, w_c, self.L[:, -1])
+            g_c, q_c, r_c = self._respond(q, w_c, self.L[:, -1], rigid=True)
             gamma_e, qcols = np.column_stack([gamma_e[:, :-1], g_c]), np.column_stack([qcols[:, :-1], q_c])
-            gamma_r = np.column_stack([gamma_r[:, :-1], sla.lu_solve(self._A_lu, w_c, check_finite=False)])
+            gamma_r = np.column_stack([gamma_r[:, :-1], r_c])
         gamma_c = gamma_r if rigid else gamma_e
         if rigid:
             qcols = np.zeros_like(qcols)
