@@ -313,7 +313,7 @@ class StaticTrimModel:
         self.A = influence_matrix(geom, self.mach, self.symmetric, nodes, x0, wake, 0.0)
         if self.antisymmetric:                               # the image with the opposite circulation
             self.A = 2.0 * influence_matrix(geom, self.mach, False, nodes, x0, wake, 0.0) - self.A
-        self._A_lu = factorize_aic(self.A)
+        self._At_lu = factorize_aic(self.A.T)                # A is C-ordered: A^T is LAPACK's layout, no copy-transpose
         jn = normal_jacobian(x0, corners)                    # (n_b, 3, 12)
         rows = np.repeat(np.arange(n_b), 12)
         cols = np.arange(12 * n_b)
@@ -491,6 +491,10 @@ class StaticTrimModel:
         Gamma (n_b, m) and q (n_q, m) with q = 0 at the SPC and SUPORT dofs (module docstring)."""
         return self._respond(q, W, L)[:2]
 
+    def _aic_solve(self, b, trans=0):
+        """A^-1 b (trans 0) or A^-T b (trans 1) from the LU factors of A^T."""
+        return sla.lu_solve(self._At_lu, b, trans=1 - trans, check_finite=False)
+
     def _respond(self, q, W, L, rigid=False):
         """``respond``'s (Gamma, q) and, with rigid, the rigid circulation A^-1 W (else None); above
         dense_below A^-1 W and GMRES's start A^-1 (W + C_l K^-1 L_l) share one triangular solve."""
@@ -501,9 +505,9 @@ class StaticTrimModel:
         lu = self._aeroelastic_lu(q)
         if lu is not None:
             gamma = sla.lu_solve(lu, rhs, check_finite=False)
-            gamma_r = sla.lu_solve(self._A_lu, W, check_finite=False) if rigid else None
+            gamma_r = self._aic_solve(W) if rigid else None
         else:
-            z = sla.lu_solve(self._A_lu, np.hstack([rhs, W]) if rigid else rhs, check_finite=False)
+            z = self._aic_solve(np.hstack([rhs, W]) if rigid else rhs)
             gamma, gamma_r = self._gmres(q, z[:, :m]), (z[:, m:] if rigid else None)
         qfull = np.zeros((self.frame.n_q, m))
         qfull[self.l_q] = self._K_lu.solve(q * (self.B_l @ gamma) + L_l)
@@ -522,7 +526,7 @@ class StaticTrimModel:
         if lu is not None:
             w_bar = sla.lu_solve(lu, rhs, trans=1, check_finite=False)
         else:
-            w_bar = sla.lu_solve(self._A_lu, self._gmres(q, rhs, transposed=True), trans=1, check_finite=False)
+            w_bar = self._aic_solve(self._gmres(q, rhs, transposed=True), trans=1)
         l_bar = np.zeros((self.frame.n_q, rhs.shape[1]))
         l_bar[self.l_q] = self._K_lu.solve(Qb_l + self.C_l.T @ w_bar, trans="T")
         return w_bar, l_bar
@@ -539,9 +543,8 @@ class StaticTrimModel:
         lockstep (``lockstep_gmres``): one triangular solve with A's factors per step for all of them."""
         def mv(x):
             if transposed:
-                return x - q * (self.B_l.T @ self._K_lu.solve(self.C_l.T @ sla.lu_solve(self._A_lu, x, trans=1,
-                                                                                        check_finite=False), trans="T"))
-            return x - q * sla.lu_solve(self._A_lu, self.C_l @ self._K_lu.solve(self.B_l @ x), check_finite=False)
+                return x - q * (self.B_l.T @ self._K_lu.solve(self.C_l.T @ self._aic_solve(x, trans=1), trans="T"))
+            return x - q * self._aic_solve(self.C_l @ self._K_lu.solve(self.B_l @ x))
         b = np.asarray(b, dtype=float).reshape(self.n_boxes, -1)
         x, _, converged = lockstep_gmres(mv, b, GMRES_RTOL, GMRES_MAXITER)
         res = np.linalg.norm(mv(x) - b, axis=0)
