@@ -390,8 +390,8 @@ class StaticTrimModel:
                 r, c, v = blk.rows, blk.cols, blk.vals
             else:
                 raise SplineError(f"{what}: method must be one of {SPLINE_METHODS} (or give matrix), got {s.method!r}")
-            rows.append(12 * boxes[r // 12] + r % 12)
-            cols.append(6 * idx[c // 6] + c % 6)
+            rows.append((12 * boxes[:, None] + np.arange(12)).ravel()[r])     # local -> global by look-up
+            cols.append((6 * idx[:, None] + np.arange(6)).ravel()[c])
             vals.append(v)
         missing = np.flatnonzero(owner < 0)
         if missing.size:
