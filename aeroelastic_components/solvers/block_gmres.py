@@ -9,6 +9,9 @@ Givens rotations for the least-squares residual), without restarts.
 
 Stopping test per column: the Givens estimate of the residual, |g_{i+1}| <= rtol ||b||; a column
 leaves the block when it passes (or at a happy breakdown, where its Krylov space holds the solution).
+The returned residual b - A x is formed from the operator's images A v_i kept from the steps
+(A x = sum_i y_i A v_i, A linear), not the estimate: it sees the loss of orthogonality of the basis
+and the round-off of the updates without one more application of A.
 """
 import numpy as np
 import scipy.linalg as sla
@@ -19,12 +22,14 @@ def lockstep_gmres(apply, b, rtol, maxiter):
 
     apply: callable (n, a) -> (n, a) for any subset of a columns (linear, column by column);
     rtol: relative residual per column; maxiter: the most Arnoldi steps (the basis is kept whole).
-    Returns (x, iterations (k,) int, converged (k,) bool). A zero column gives x = 0, 0 iterations.
+    Returns (x, iterations (k,) int, converged (k,) bool, residual (k,) ||b - A x|| per column from the
+    kept images). A zero column gives x = 0, 0 iterations, residual 0.
     """
     b = np.asarray(b, dtype=float)
     n, k = b.shape
     beta = np.linalg.norm(b, axis=0)
     basis = [np.zeros((k, n))]                          # basis[i][j]: the i-th Arnoldi vector of column j
+    images = []                                         # images[i][j] = A basis[i][j]
     nz = beta > 0
     basis[0][nz] = (b[:, nz] / beta[nz]).T
     H = np.zeros((maxiter + 1, maxiter, k))             # Hessenberg, rotated to upper triangular in place
@@ -38,6 +43,8 @@ def lockstep_gmres(apply, b, rtol, maxiter):
         if active.size == 0:
             break
         w = np.asarray(apply(basis[i][active].T), dtype=float).T.copy()     # (a, n)
+        images.append(np.zeros((k, n)))
+        images[i][active] = w
         for m in range(i + 1):                          # modified Gram-Schmidt
             vm = basis[m][active]
             h = np.einsum("an,an->a", vm, w)
@@ -62,8 +69,10 @@ def lockstep_gmres(apply, b, rtol, maxiter):
         converged[active[done]] = True
         active = active[~done]
     x = np.zeros((n, k))
+    residual = np.zeros(k)
     for j in np.flatnonzero(nz):
         m = steps[j]
         y = sla.solve_triangular(H[:m, :m, j], g[:m, j])
         x[:, j] = np.stack([basis[i][j] for i in range(m)], axis=1) @ y
-    return x, steps, converged
+        residual[j] = np.linalg.norm(b[:, j] - np.stack([images[i][j] for i in range(m)], axis=1) @ y)
+    return x, steps, converged, residual

@@ -546,8 +546,7 @@ class StaticTrimModel:
                 return x - q * (self.B_l.T @ self._K_lu.solve(self.C_l.T @ self._aic_solve(x, trans=1), trans="T"))
             return x - q * self._aic_solve(self.C_l @ self._K_lu.solve(self.B_l @ x))
         b = np.asarray(b, dtype=float).reshape(self.n_boxes, -1)
-        x, _, converged = lockstep_gmres(mv, b, GMRES_RTOL, GMRES_MAXITER)
-        res = np.linalg.norm(mv(x) - b, axis=0)
+        x, _, converged, res = lockstep_gmres(mv, b, GMRES_RTOL, GMRES_MAXITER)
         bn = np.linalg.norm(b, axis=0)
         bad = ~(converged & (res <= 1e-10 * bn + 1e-300))
         if bad.any():

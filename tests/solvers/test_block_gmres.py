@@ -25,18 +25,22 @@ def test_columns_match_dense_solve_and_single_runs():
     b = rng.standard_normal((n, 4))
     b[:, 2] *= 1e6                       # columns of different sizes: each its own relative test
     b[:, 3] = 0.0                        # a zero column: x = 0 without a step
-    x, steps, converged = lockstep_gmres(lambda v: a @ v, b, rtol, n)
-    assert converged.all() and steps[3] == 0 and np.all(x[:, 3] == 0.0)
+    x, steps, converged, residual = lockstep_gmres(lambda v: a @ v, b, rtol, n)
+    assert converged.all() and steps[3] == 0 and np.all(x[:, 3] == 0.0) and residual[3] == 0.0
     kappa = np.linalg.cond(a)
     for j in range(3):
         bn = np.linalg.norm(b[:, j])
         # true residual: the estimate (<= rtol ||b||) plus n eps ||A|| ||x||
         assert np.linalg.norm(b[:, j] - a @ x[:, j]) <= rtol * bn + n * EPS * np.linalg.norm(a, 2) * np.linalg.norm(x[:, j])
+        # the residual from the kept images A v_i: the explicit one up to the round-off of the two
+        # combinations (steps terms of size ||A|| ||x||) and of A's application (n eps ||A|| ||x||)
+        explicit = np.linalg.norm(b[:, j] - a @ x[:, j])
+        assert abs(residual[j] - explicit) <= 2 * (n + steps[j]) * EPS * np.linalg.norm(a, 2) * np.linalg.norm(x[:, j])
         exact = np.linalg.solve(a, b[:, j])
         # error: cond(A) times the relative residual (x 2 for the two round-off terms)
         assert np.linalg.norm(x[:, j] - exact) <= 2.0 * kappa * (rtol + n * EPS) * np.linalg.norm(exact)
         # lockstep = the column alone: the same Arnoldi steps, each column's arithmetic its own
-        xj, sj, _ = lockstep_gmres(lambda v: a @ v, b[:, j:j + 1], rtol, n)
+        xj, sj, _, _ = lockstep_gmres(lambda v: a @ v, b[:, j:j + 1], rtol, n)
         assert sj[0] == steps[j]
         assert np.linalg.norm(xj[:, 0] - x[:, j]) <= 2.0 * kappa * (rtol + n * EPS) * np.linalg.norm(exact)
 
@@ -44,7 +48,7 @@ def test_columns_match_dense_solve_and_single_runs():
 def test_unconverged_columns_are_reported():
     n = 60
     a, rng = _matrix(n, 5)
-    x, steps, converged = lockstep_gmres(lambda v: a @ v, rng.standard_normal((n, 2)), 1e-14, 3)
+    x, steps, converged, _ = lockstep_gmres(lambda v: a @ v, rng.standard_normal((n, 2)), 1e-14, 3)
     assert not converged.any() and np.all(steps == 3) and np.all(np.isfinite(x))
 
 
@@ -55,7 +59,7 @@ def test_happy_breakdown_gives_the_exact_solution():
     b = np.zeros((20, 2))
     b[5, 0] = 3.0
     b[:, 1] = 1.0
-    x, steps, converged = lockstep_gmres(lambda v: a @ v, b, 0.0, 10)   # < 20: column 1 cannot close
+    x, steps, converged, _ = lockstep_gmres(lambda v: a @ v, b, 0.0, 10)   # < 20: column 1 cannot close
     assert converged[0] and steps[0] == 1 and not converged[1]
     # one division and one product: within 2 eps of b / lambda
     assert abs(x[5, 0] - 3.0 / a[5, 5]) <= 2 * EPS * 3.0 / a[5, 5] and np.all(np.delete(x[:, 0], 5) == 0.0)
