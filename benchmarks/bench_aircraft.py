@@ -33,13 +33,13 @@ import bench_markdown  # beside this script: its folder is first on sys.path whe
 from aeroelastic_components.aerodynamics.lattice import solve_vlm
 from aeroelastic_components.app.stick_aircraft import aircraft
 from aeroelastic_components.stability.derivative_tables import table_arrays
+from aeroelastic_components.stability.free_flying_trim import GMRES_RTOL   # its GMRES test above dense_below
 from aeroelastic_components.stability.static_trim_comp import StaticTrim, TrimFunctionals
 
 Q = 1.0e4
 LEVEL = {"PITCH": 0.0, "URDD3": -9.81, "URDD5": 0.0}
 FREE = ("ANGLEA", "ELEV")
 N_TWIST = 20
-GMRES_RTOL = 1e-13          # the kernel's GMRES stopping test (free_flying_trim._gmres) above dense_below
 
 
 class TwistMap(om.ExplicitComponent):
