@@ -49,7 +49,6 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from aeroelastic_components.aerodynamics.box_set import BoxSet
 from aeroelastic_components.aerodynamics.control_surface import ControlSurface
@@ -58,6 +57,7 @@ from aeroelastic_components.aerodynamics.box_geometry import (WEIGHTS_F, box_cor
 from aeroelastic_components.aerodynamics.lattice import check_mach, factorize_aic, influence_matrix, validate_aero_mesh
 from aeroelastic_components.aerodynamics.trailing_legs import check_lattice_options, trailing_nodes
 from aeroelastic_components.common.layout import AeroLayout
+from aeroelastic_components.solvers.block_gmres import lockstep_gmres
 from aeroelastic_components.structures.frame_graph import FrameModelError
 from aeroelastic_components.structures.frame_model import FrameModel
 from aeroelastic_components.structures.inertia_relief import InertiaRelief
@@ -66,6 +66,10 @@ from aeroelastic_components.transfer.transfer_matrix import BeamSplineOptions, s
 
 DENSE_BELOW = 1500
 """Box counts up to which the aeroelastic box-space matrix A - q C K^-1 B is formed densely (else GMRES)."""
+GMRES_RTOL = 1e-13
+"""GMRES's stopping test above dense_below: the relative residual of each column."""
+GMRES_MAXITER = 400
+"""The most GMRES steps (no restart) above dense_below; far from divergence a solve takes a few."""
 
 SPLINE_METHODS = ("beam_spline", "rigid_link", "rigid")
 SYMMETRIC_STATES = ("ANGLEA", "PITCH")
@@ -309,7 +313,7 @@ class StaticTrimModel:
         self.A = influence_matrix(geom, self.mach, self.symmetric, nodes, x0, wake, 0.0)
         if self.antisymmetric:                               # the image with the opposite circulation
             self.A = 2.0 * influence_matrix(geom, self.mach, False, nodes, x0, wake, 0.0) - self.A
-        self._A_lu = factorize_aic(self.A)
+        self._At_lu = factorize_aic(self.A.T)                # A is C-ordered: A^T is LAPACK's layout, no copy-transpose
         jn = normal_jacobian(x0, corners)                    # (n_b, 3, 12)
         rows = np.repeat(np.arange(n_b), 12)
         cols = np.arange(12 * n_b)
@@ -386,8 +390,8 @@ class StaticTrimModel:
                 r, c, v = blk.rows, blk.cols, blk.vals
             else:
                 raise SplineError(f"{what}: method must be one of {SPLINE_METHODS} (or give matrix), got {s.method!r}")
-            rows.append(12 * boxes[r // 12] + r % 12)
-            cols.append(6 * idx[c // 6] + c % 6)
+            rows.append((12 * boxes[:, None] + np.arange(12)).ravel()[r])     # local -> global by look-up
+            cols.append((6 * idx[:, None] + np.arange(6)).ravel()[c])
             vals.append(v)
         missing = np.flatnonzero(owner < 0)
         if missing.size:
@@ -485,18 +489,29 @@ class StaticTrimModel:
     def respond(self, q, W, L):
         """Restrained elastic response to columns of normalwash W (n_b, m) and q-dof loads L (n_q, m):
         Gamma (n_b, m) and q (n_q, m) with q = 0 at the SPC and SUPORT dofs (module docstring)."""
+        return self._respond(q, W, L)[:2]
+
+    def _aic_solve(self, b, trans=0):
+        """A^-1 b (trans 0) or A^-T b (trans 1) from the LU factors of A^T."""
+        return sla.lu_solve(self._At_lu, b, trans=1 - trans, check_finite=False)
+
+    def _respond(self, q, W, L, rigid=False):
+        """``respond``'s (Gamma, q) and, with rigid, the rigid circulation A^-1 W (else None); above
+        dense_below A^-1 W and GMRES's start A^-1 (W + C_l K^-1 L_l) share one triangular solve."""
         W = np.asarray(W, dtype=float).reshape(self.n_boxes, -1)
         L_l = np.asarray(L, dtype=float).reshape(self.frame.n_q, -1)[self.l_q]
         rhs = W + self.C_l @ self._K_lu.solve(L_l)
+        m = rhs.shape[1]
         lu = self._aeroelastic_lu(q)
         if lu is not None:
             gamma = sla.lu_solve(lu, rhs, check_finite=False)
+            gamma_r = self._aic_solve(W) if rigid else None
         else:
-            gamma = np.column_stack([self._gmres(q, sla.lu_solve(self._A_lu, rhs[:, j], check_finite=False))
-                                     for j in range(rhs.shape[1])])
-        qfull = np.zeros((self.frame.n_q, rhs.shape[1]))
+            z = self._aic_solve(np.hstack([rhs, W]) if rigid else rhs)
+            gamma, gamma_r = self._gmres(q, z[:, :m]), (z[:, m:] if rigid else None)
+        qfull = np.zeros((self.frame.n_q, m))
         qfull[self.l_q] = self._K_lu.solve(q * (self.B_l @ gamma) + L_l)
-        return gamma, qfull
+        return gamma, qfull, gamma_r
 
     def respond_adjoint(self, q, G_bar, Q_bar):
         """Transpose of ``respond``'s linear map (W, L) -> (Gamma, q): for seeds G_bar (n_b, m) on Gamma
@@ -511,8 +526,7 @@ class StaticTrimModel:
         if lu is not None:
             w_bar = sla.lu_solve(lu, rhs, trans=1, check_finite=False)
         else:
-            w_bar = np.column_stack([sla.lu_solve(self._A_lu, self._gmres(q, rhs[:, j], transposed=True), trans=1,
-                                                  check_finite=False) for j in range(rhs.shape[1])])
+            w_bar = self._aic_solve(self._gmres(q, rhs, transposed=True), trans=1)
         l_bar = np.zeros((self.frame.n_q, rhs.shape[1]))
         l_bar[self.l_q] = self._K_lu.solve(Qb_l + self.C_l.T @ w_bar, trans="T")
         return w_bar, l_bar
@@ -520,24 +534,26 @@ class StaticTrimModel:
     def columns(self, q):
         """Per column (variables + constant): elastic Gamma (n_b, m+1), q (n_q, m+1), rigid Gamma; cached."""
         if q not in self._cache:
-            gamma, qfull = self.respond(q, self.W, self.L)
-            self._cache = {q: (gamma, qfull, sla.lu_solve(self._A_lu, self.W, check_finite=False))}
+            self._cache = {q: self._respond(q, self.W, self.L, rigid=True)}
         return self._cache[q]
 
     def _gmres(self, q, b, transposed=False):
-        """x with (I - q A^-1 C_l K^-1 B_l) x = b (S x = A b), or transposed: (I - q B_l^T K^-T C_l^T A^-T) z = b
-        (S^T A^-T z = b); the same spectrum, so the same iteration counts."""
+        """x (n_b, m) with (I - q A^-1 C_l K^-1 B_l) x = b (S x = A b), or transposed: (I - q B_l^T K^-T C_l^T A^-T)
+        z = b (S^T A^-T z = b); the same spectrum, so the same iteration counts. The m columns advance in
+        lockstep (``lockstep_gmres``): one triangular solve with A's factors per step for all of them."""
         def mv(x):
             if transposed:
-                return x - q * (self.B_l.T @ self._K_lu.solve(self.C_l.T @ sla.lu_solve(self._A_lu, x, trans=1,
-                                                                                        check_finite=False), trans="T"))
-            return x - q * sla.lu_solve(self._A_lu, self.C_l @ self._K_lu.solve(self.B_l @ x), check_finite=False)
-        op = spla.LinearOperator((self.n_boxes,) * 2, matvec=mv, dtype=float)
-        x, info = spla.gmres(op, b, rtol=1e-13, atol=0.0, restart=200, maxiter=20)
-        res = np.linalg.norm(mv(x) - b)
-        if info != 0 or not res <= 1e-10 * np.linalg.norm(b) + 1e-300:
-            raise RuntimeError(f"static aeroelastic solve at q = {q:.6g} did not converge (GMRES info {info}, relative "
-                               f"residual {res / max(np.linalg.norm(b), 1e-300):.3g}); q may be near divergence")
+                return x - q * (self.B_l.T @ self._K_lu.solve(self.C_l.T @ self._aic_solve(x, trans=1), trans="T"))
+            return x - q * self._aic_solve(self.C_l @ self._K_lu.solve(self.B_l @ x))
+        b = np.asarray(b, dtype=float).reshape(self.n_boxes, -1)
+        x, _, converged, res = lockstep_gmres(mv, b, GMRES_RTOL, GMRES_MAXITER)
+        bn = np.linalg.norm(b, axis=0)
+        bad = ~(converged & (res <= 1e-10 * bn + 1e-300))
+        if bad.any():
+            j = int(np.flatnonzero(bad)[0])
+            raise RuntimeError(f"static aeroelastic solve at q = {q:.6g} did not converge (GMRES, column {j}: relative "
+                               f"residual {res[j] / max(bn[j], 1e-300):.3g} after {GMRES_MAXITER} steps at most); q "
+                               f"may be near divergence")
         return x
 
     def rigid_body_equations(self, q, gamma):
@@ -589,9 +605,9 @@ class StaticTrimModel:
             if inc.shape != (self.n_boxes,) or not np.all(np.isfinite(inc)):
                 raise TrimInputError(f"incidence must be a finite array of shape ({self.n_boxes},) rad")
             w_c = self.W[:, -1] + self.incidence - inc
-            g_c, q_c = self.respond(q, w_c, self.L[:, -1])
+            g_c, q_c, r_c = self._respond(q, w_c, self.L[:, -1], rigid=True)
             gamma_e, qcols = np.column_stack([gamma_e[:, :-1], g_c]), np.column_stack([qcols[:, :-1], q_c])
-            gamma_r = np.column_stack([gamma_r[:, :-1], sla.lu_solve(self._A_lu, w_c, check_finite=False)])
+            gamma_r = np.column_stack([gamma_r[:, :-1], r_c])
         gamma_c = gamma_r if rigid else gamma_e
         if rigid:
             qcols = np.zeros_like(qcols)
