@@ -75,7 +75,7 @@ def aircraft_definition(model, solver=None):
     return AircraftDefinition(
         aero_layout=layout, x_aero0=x0, frame=fl, s_ref=float(ref["area"]), c_ref=float(ref["chord"]),
         length_ref=float(ref["span"]), moment_ref=tuple(float(v) for v in ref["point"]),
-        solver=solver or CouplingOptions(coupling="linear", transfer=method, linear_solver="direct"),
+        solver=solver or CouplingOptions(coupling="linear", transfer=method),
         symmetric=bool(ref["symmetric"]), control_surfaces=tuple(controls), aero_monitors=tuple(monitors),
         deflections_deg=tuple((c.name, math.degrees(fixed.get(c.name, 0.0))) for c in controls))
 

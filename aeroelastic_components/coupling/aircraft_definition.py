@@ -45,8 +45,7 @@ class AircraftDefinition:
     c_ref: float
     length_ref: float
     moment_ref: tuple = (0.0, 0.0, 0.0)
-    solver: CouplingOptions = field(default_factory=lambda: CouplingOptions(coupling="linear",
-                                                                            linear_solver="direct"))
+    solver: CouplingOptions = field(default_factory=lambda: CouplingOptions(coupling="linear"))
     symmetric: bool = True
     safety_factor: float = 1.5
     control_surfaces: tuple = ()
