@@ -63,8 +63,12 @@ def test_bordered_solve_equals_the_assembled_lu(coupling):
     assert worst < 1e-9
 
 
+@pytest.mark.slow
 def test_trimmed_totals_match_central_differences():
     # one column per kind of design variable (the full set is compared with the LU above)
+    # slow (60 trimmed solves of the central-difference study, the default run's longest test): the
+    # default run keeps the trimmed totals against the assembled LU (above) and every component's
+    # partials against complex step, which together determine them
     design = {"twist_cp": [2], "cant": None, "t_skin": [12], "p.lift_target": None, "p.q": None}
     J = {mode: analytic_totals(_problem(mode, design=design), FUNCTIONALS, design) for mode in ("fwd", "rev")}
     prob = _problem("rev", reference=True, design=design)
