@@ -167,21 +167,25 @@ def validate_aero_mesh(layout, x, name="x_aero0", check_crossing=True):
     return geom
 
 
-def influence_matrix(geom, mach, symmetric=True, nodes=None, x=None, wake="x", alpha_deg=0.0):
+def influence_matrix(geom, mach, symmetric=True, nodes=None, x=None, wake="x", alpha_deg=0.0, antisymmetric=False):
     """A_jj (n_boxes, n_boxes): normalwash at the control points per unit Gamma / V.
 
     nodes : None (legs straight from the bound-vortex ends along +x, vortex_kernels.aic_matrix) or
             the TrailingNodes of the layout (trailing_legs.py), with x (n_points, 3) the corner points,
             wake 'x' or 'free_stream' and alpha_deg (the free-stream wake's direction)
+    antisymmetric : with symmetric and nodes, the y = 0 image carries the opposite circulation (the half
+            model of an antisymmetric run)
     """
     sigma = check_mach(mach)
+    if antisymmetric and (nodes is None or not symmetric):
+        raise ValueError("influence_matrix: antisymmetric needs symmetric=True and the trailing nodes (nodes)")
     if nodes is None:
         return vk.aic_matrix(np.ascontiguousarray(geom.control), np.ascontiguousarray(geom.normal),
                              np.ascontiguousarray(geom.a), np.ascontiguousarray(geom.b), sigma, bool(symmetric))
     e = stretched_direction(wake_direction(wake, alpha_deg)[0], sigma)[0]
     return tk.leg_aic_matrix(np.ascontiguousarray(geom.control), np.ascontiguousarray(geom.normal),
                              np.ascontiguousarray(nodes.points(x)), nodes.next, nodes.box_a, nodes.box_b, e,
-                             sigma, bool(symmetric))
+                             sigma, -1.0 if antisymmetric else float(bool(symmetric)))
 
 
 def aic_alpha_product(layout, x, gamma, mach, alpha_deg, symmetric=True, legs="boxes", wake="x"):

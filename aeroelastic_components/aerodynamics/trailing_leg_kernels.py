@@ -106,6 +106,8 @@ def leg_aic_matrix(cp, nrm, xn, nxt, ka, kb, e, sigma, symmetric):
     xn      : (n_nodes, 3) node points (m); nxt (n_nodes,) next node or -1 (wake)
     ka, kb  : (n_k,) nodes at the bound-vortex ends
     e       : (3,) unit wake direction in stretched space (trailing_legs.stretched_direction)
+    symmetric : the y = 0 image's circulation per unit Gamma_k: True / 1.0 (symmetric half model),
+              False / 0.0 (none), -1.0 (antisymmetric half model, Nastran's SYMXZ = -1)
     Returns (n_j, n_k) per unit Gamma_k / V.
     """
     nj = cp.shape[0]
@@ -115,7 +117,7 @@ def leg_aic_matrix(cp, nrm, xn, nxt, ka, kb, e, sigma, symmetric):
     sx, sy, sz, tx, ty, tz, ax, ay, az, bx, by, bz = _columns(xn, nxt, ka, kb, sigma)
     nseg = _n_segments(nxt)
     ex, ey, ez = e[0], e[1], e[2]
-    mirror = 1.0 if symmetric else 0.0
+    mirror = 1.0 * symmetric                 # a bool or the image sign
     for j in prange(nj):
         px, py, pz = sigma * cp[j, 0], cp[j, 1], cp[j, 2]
         nx, ny, nz = sigma * nrm[j, 0], nrm[j, 1], nrm[j, 2]

@@ -223,7 +223,7 @@ class StaticTrimModel:
     mach : [0, 0.95);  reference : AeroReference
     controls : sequence of Control;  symmetric : half model with the y = 0 image (lattice and variables)
     antisymmetric : with symmetric, the half model of an antisymmetric run (Nastran's SYMXZ = -1): the
-        image carries the opposite circulation, A = 2 A_direct - A_symmetric; the variables SIDES,
+        image carries the opposite circulation (influence_matrix(..., antisymmetric=True)); the variables SIDES,
         ROLL, YAW, URDD2, 4, 6 and the controls; CY, CMX, CMZ. A surface in y = 0 (a fin) is allowed:
         its image coincides with it, so the half model carries half its load, as its other halves
     incidence : (n_b,) rad or None;  loads : (6 n,) applied grid loads or None
@@ -310,9 +310,8 @@ class StaticTrimModel:
 
         # ---- operators (unit q, per unit V)
         nodes = trailing_nodes(layout, legs, x0)
-        self.A = influence_matrix(geom, self.mach, self.symmetric, nodes, x0, wake, 0.0)
-        if self.antisymmetric:                               # the image with the opposite circulation
-            self.A = 2.0 * influence_matrix(geom, self.mach, False, nodes, x0, wake, 0.0) - self.A
+        self.A = influence_matrix(geom, self.mach, self.symmetric, nodes, x0, wake, 0.0,
+                                  antisymmetric=self.antisymmetric)
         self._At_lu = factorize_aic(self.A.T)                # A is C-ordered: A^T is LAPACK's layout, no copy-transpose
         jn = normal_jacobian(x0, corners)                    # (n_b, 3, 12)
         rows = np.repeat(np.arange(n_b), 12)
