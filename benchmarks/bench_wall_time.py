@@ -12,12 +12,19 @@ which is not what a user pays after the first run), then --runs fresh processes 
 building and solving the case with ``run_static``; medians. The breakdown of that first run (s):
   imports      numpy, scipy, OpenMDAO; numba with its start-up (common.numba_registries); this
                package (excluded from wall_time)
+  Problem()    om.Problem's construction (the first one of a process finds OpenMDAO's report plugins)
   setup        Problem.setup (the model's components, their options and sparsity patterns)
   final_setup  OpenMDAO's final_setup (vectors, transfers, the components' declared partials)
   kernel loads the first call of each numba kernel a run uses (its cached machine code loaded),
-               wherever it happens (taken out of setup / final_setup when inside them)
+               wherever it happens (taken out of the other rows)
   dense LU     scipy.linalg.lu_factor (the influence matrix)
-  solve rest   the rest of run_model (kernels' work, sparse beam factorisation, Newton, OpenMDAO)
+  AIC build    the influence matrix (lattice.influence_matrix: the compiled kernel, without its load)
+  beam LU      the sparse factorisation of the beam's system (BeamModel.factorize)
+  solve rest   the rest of wall_time (the other components' work, Newton and OpenMDAO's loops)
+then "numerical floor", dense LU + AIC build + beam LU + kernel loads (what no framework change
+removes at these thread counts), "OpenMDAO set-up", Problem() + setup + final_setup, and "OpenMDAO
+blank set-up", the set-up of a Problem of the same groups, variables and connections whose
+components do nothing (``blank_set_up``: OpenMDAO's own share of our set-up, measured after the runs).
 then "second run", the wall_time of building and solving the same model again in that process
 (kernels loaded), and "process", the whole child process (imports and both runs; wall clock from
 the parent).
@@ -62,6 +69,8 @@ def child(case, blas_threads=None, numba_threads=None):
     from aeroelastic_components.app.model_file import load_model
     from aeroelastic_components.app.paper_cases import MODELS_DIR, model_definition
     from aeroelastic_components.coupling.static_model import ModelDefinition
+    from aeroelastic_components.aerodynamics import vortex_lattice_solver
+    from aeroelastic_components.structures.beam_model import BeamModel
     try:
         from aeroelastic_components.app.cli import freeze_imported_objects
         freeze_imported_objects()                         # as the command does before its run
@@ -69,9 +78,9 @@ def child(case, blas_threads=None, numba_threads=None):
         pass
     t3 = time.perf_counter()
 
-    spent = {"setup": 0.0, "final_setup": 0.0, "dense LU": 0.0}
+    spent = dict.fromkeys(("Problem()", "setup", "final_setup", "dense LU", "AIC build", "beam LU"), 0.0)
     kernels = {}
-    phase = []                  # the timed phases being run (a kernel load inside one is not counted twice)
+    phase = []                  # the timed phases being run (what runs inside one is not counted twice)
 
     def timed(key, fn):
         def call(*args, **kw):
@@ -81,12 +90,18 @@ def child(case, blas_threads=None, numba_threads=None):
                 return fn(*args, **kw)
             finally:
                 phase.pop()
-                spent[key] += time.perf_counter() - t
+                dt = time.perf_counter() - t
+                spent[key] += dt
+                if phase:
+                    spent[phase[-1]] -= dt
         return call
 
+    om.Problem.__init__ = timed("Problem()", om.Problem.__init__)
     om.Problem.setup = timed("setup", om.Problem.setup)
     om.Problem.final_setup = timed("final_setup", om.Problem.final_setup)
     scipy.linalg.lu_factor = timed("dense LU", scipy.linalg.lu_factor)
+    vortex_lattice_solver.influence_matrix = timed("AIC build", vortex_lattice_solver.influence_matrix)
+    BeamModel.factorize = timed("beam LU", BeamModel.factorize)
     compile_for_args = dispatcher.Dispatcher._compile_for_args
 
     def load(self, *args, **kw):
@@ -114,13 +129,73 @@ def child(case, blas_threads=None, numba_threads=None):
     wall = r["wall_time"]
     loads = sum(kernels.values())
     out = {"imports numpy/scipy/OpenMDAO": t1 - t0, "imports numba + start-up": t2 - t1,
-           "imports this package": t3 - t2, "wall_time": wall, "setup": spent["setup"],
-           "final_setup": spent["final_setup"], "kernel loads": loads, "dense LU": spent["dense LU"],
-           "solve rest": wall - spent["setup"] - spent["final_setup"] - loads - spent["dense LU"],
+           "imports this package": t3 - t2, "wall_time": wall, **spent, "kernel loads": loads,
+           "solve rest": wall - sum(spent.values()) - loads,
+           "numerical floor": spent["dense LU"] + spent["AIC build"] + spent["beam LU"] + loads,
+           "OpenMDAO set-up": spent["Problem()"] + spent["setup"] + spent["final_setup"],
            "kernels": dict(kernels), "elements": r["n_elements"], "boxes": r["n_boxes"], "CL": r["CL"],
            "threads": f"{r.get('blas_threads')}/{r.get('numba_threads')}"}
     out["second run"] = run_static(model, definition=definition, **threads)["wall_time"]
+    out["OpenMDAO blank set-up"] = blank_set_up(model, definition)
     print(json.dumps(out))
+
+
+def blank_set_up(model, definition, repeats=3):
+    """OpenMDAO's own set-up cost for this model's shape (s, median of ``repeats``, in this warm
+    process): a Problem with the same groups, components, variables (names, shapes, units) and
+    connections, whose components have no partials and no work, set up as ``run_static``'s
+    (mode 'fwd') and final_setup. What remains of our set-up beyond it is this package's."""
+    import openmdao.api as om
+    from aeroelastic_components.app.analysis import flight_point
+    from aeroelastic_components.coupling.static_model import ModelDefinition, build_problem
+    from aeroelastic_components.solvers import openmdao_adapter as oma
+
+    d = definition or ModelDefinition.from_model(model)
+    prob = build_problem(d, [flight_point(model, None, None, None, None, None)], geometry_partials=False,
+                         threads=None, analysis_only=True)
+    prob.final_setup()
+    ins = dict(prob.model.list_inputs(out_stream=None, shape=True, units=True))
+    outs = dict(prob.model.list_outputs(out_stream=None, shape=True, units=True))
+    sources = {t: s for t, s in oma.connection_sources(prob.model).items() if s in outs}
+    comps = [c.pathname for c in prob.model.system_iter(recurse=True, typ=om.ExplicitComponent)] + \
+        [c.pathname for c in prob.model.system_iter(recurse=True, typ=om.ImplicitComponent)]
+    comps = [c for c in comps if "." in c or c in ("model",)]
+
+    class Blank(om.ExplicitComponent):
+        def initialize(self):
+            self.options.declare("variables")
+
+        def setup(self):
+            for io, name, shape, units in self.options["variables"]:
+                (self.add_input if io == "in" else self.add_output)(name, shape=shape, units=units)
+
+    def variables(path):
+        own = lambda name: name.rsplit(".", 1)[0] == path
+        return ([("in", n.rsplit(".", 1)[1], outs[sources[n]]["shape"] if n in sources else m["shape"], m["units"])
+                 for n, m in ins.items() if own(n)]
+                + [("out", n.rsplit(".", 1)[1], m["shape"], m["units"]) for n, m in outs.items() if own(n)])
+
+    def build():
+        p = om.Problem(comm=oma.problem_comm(), reports=False)
+        groups = {"": p.model}
+        for path in comps:
+            parts = path.split(".")
+            for k in range(1, len(parts)):
+                key = ".".join(parts[:k])
+                if key not in groups:
+                    groups[key] = groups[".".join(parts[:k - 1])].add_subsystem(parts[k - 1], om.Group())
+            groups[".".join(parts[:-1])].add_subsystem(parts[-1], Blank(variables=variables(path)))
+        for target, source in sources.items():
+            p.model.connect(source, target)
+        p.setup(mode="fwd")
+        p.final_setup()
+
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        build()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
 
 
 def run_child(case, root=ROOT, threads=()):
@@ -137,8 +212,9 @@ def run_child(case, root=ROOT, threads=()):
     return out
 
 
-ROWS = ("imports numpy/scipy/OpenMDAO", "imports numba + start-up", "imports this package", "setup",
-        "final_setup", "kernel loads", "dense LU", "solve rest", "wall_time", "second run", "process")
+ROWS = ("imports numpy/scipy/OpenMDAO", "imports numba + start-up", "imports this package", "Problem()", "setup",
+        "final_setup", "kernel loads", "dense LU", "AIC build", "beam LU", "solve rest", "wall_time",
+        "numerical floor", "OpenMDAO set-up", "OpenMDAO blank set-up", "second run", "process")
 
 
 def table(results, title):
@@ -154,7 +230,7 @@ def table(results, title):
     print(head)
     print("-" * len(head))
     for k in ROWS:
-        if k == "wall_time":
+        if k in ("wall_time", "numerical floor"):
             print("-" * len(head))
         print(f"{k + ' (s)':<30}" + "".join(f"{med[c][k]:>14.3f}" for c in cases))
     print(f"{'goal wall_time (s)':<30}" + "".join(f"{GOALS[c]:>14.3f}" for c in cases))
