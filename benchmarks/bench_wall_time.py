@@ -159,7 +159,7 @@ def blank_set_up(model, definition, repeats=3):
     sources = {t: s for t, s in oma.connection_sources(prob.model).items() if s in outs}
     comps = [c.pathname for c in prob.model.system_iter(recurse=True, typ=om.ExplicitComponent)] + \
         [c.pathname for c in prob.model.system_iter(recurse=True, typ=om.ImplicitComponent)]
-    comps = [c for c in comps if "." in c or c in ("model",)]
+    comps = [c for c in comps if c != "_auto_ivc"]        # (OpenMDAO adds its own for unconnected inputs)
 
     class Blank(om.ExplicitComponent):
         def initialize(self):
