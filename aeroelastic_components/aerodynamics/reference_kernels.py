@@ -65,7 +65,8 @@ def _semi_dir(p, q, e):
 def leg_velocities_reference(p, xn, nxt, ka, kb, e, sigma, symmetric):
     """Physical velocities (n_p, n_k, 3) at points p (m) of the unit horseshoes with trailing nodes
     (trailing_leg_kernels.leg_aic_matrix's twin): xn (n_nodes, 3) node points, nxt next node or -1,
-    ka, kb bound-vortex end nodes, e (3,) stretched unit wake direction; sigma may be complex."""
+    ka, kb bound-vortex end nodes, e (3,) stretched unit wake direction; sigma may be complex;
+    symmetric the y = 0 image's circulation sign (True / 1.0, False / 0.0, -1.0)."""
     s = np.array([1.0, 1.0, 1.0], dtype=np.result_type(sigma, float))
     s[0] = sigma
     ps, xs = p * s, xn * s
@@ -74,9 +75,10 @@ def leg_velocities_reference(p, xn, nxt, ka, kb, e, sigma, symmetric):
     m = np.array([1.0, -1.0, 1.0])
     fil = np.where(seg[None, :, None], _bound(ps, xs, end), _semi_dir(ps, xs, e))
     bnd = _bound(ps, xs[ka], xs[kb])
-    if symmetric:
-        fil = fil + np.where(seg[None, :, None], _bound(ps, end * m, xs * m), -_semi_dir(ps, xs * m, e * m))
-        bnd = bnd + _bound(ps, xs[kb] * m, xs[ka] * m)
+    if symmetric:                   # the image, with its circulation sign (-1: an antisymmetric half model)
+        image = 1.0 * symmetric
+        fil = fil + image * np.where(seg[None, :, None], _bound(ps, end * m, xs * m), -_semi_dir(ps, xs * m, e * m))
+        bnd = bnd + image * _bound(ps, xs[kb] * m, xs[ka] * m)
     tail = [None] * len(nxt)
     for f in range(len(nxt) - 1, -1, -1):
         tail[f] = fil[:, f] + (tail[nxt[f]] if nxt[f] >= 0 else 0.0)

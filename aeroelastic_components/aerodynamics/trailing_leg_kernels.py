@@ -150,6 +150,7 @@ def leg_aic_gamma_derivatives(cp, nrm, xn, nxt, ka, kb, e, gamma, wnode, sigma, 
 
     gamma : (n_k,) circulations; wnode : (n_nodes,) circulation of each node's filament
     (trailing_legs.node_weights); node_corners, node_weights (n_nodes, 2): node = w0 x[c0] + w1 x[c1].
+    symmetric : the y = 0 image's circulation sign, as leg_aic_matrix (True / 1.0, False / 0.0, -1.0).
     out   : None or a C-contiguous float (n_j, 3 n_points) array that receives jac_vortex.
 
     Returns
@@ -176,13 +177,25 @@ def leg_aic_gamma_derivatives(cp, nrm, xn, nxt, ka, kb, e, gamma, wnode, sigma, 
     ge = np.zeros((nj, 3))
     sx, sy, sz, tx, ty, tz, ax, ay, az, bx, by, bz = _columns(xn, nxt, ka, kb, sigma)
     nseg = _n_segments(nxt)
+    # the finite segments, one loop: the bound vortices a_k -> b_k (weight Gamma_k), then the node
+    # filaments s_f -> t_f, f < nseg (weight wnode_f); their start and end nodes
+    nfin = nk + nseg
+    fsx, fsy, fsz = np.concatenate((ax, sx[:nseg])), np.concatenate((ay, sy[:nseg])), np.concatenate((az, sz[:nseg]))
+    ftx, fty, ftz = np.concatenate((bx, tx[:nseg])), np.concatenate((by, ty[:nseg])), np.concatenate((bz, tz[:nseg]))
+    fw = np.concatenate((gamma, wnode[:nseg]))
+    fstart = np.empty(nfin, dtype=np.int64)
+    fend = np.empty(nfin, dtype=np.int64)
+    for k in range(nk):
+        fstart[k], fend[k] = ka[k], kb[k]
+    for f in range(nseg):
+        fstart[nk + f], fend[nk + f] = f, nxt[f]
     ex, ey, ez = e[0], e[1], e[2]
-    mirror = 1.0 if symmetric else 0.0
+    mirror = 1.0 * symmetric                 # a bool or the image sign, as leg_aic_matrix
     inv_sigma = 1.0 / sigma
     for j in prange(nj):
         gnode = np.zeros((nn, 3))       # d R_j / d node points (stretched x), weighted
-        gbound = np.empty((6, nk))
-        gfil = np.empty((6, nn))        # filament start (0:3) and end (3:6) gradients
+        gseg = np.empty((6, nfin))      # finite segments' start (0:3) and end (3:6) gradients
+        gsemi = np.empty((3, nn - nseg))  # wake legs' start gradients
         cx0, cy, cz = cp[j, 0], cp[j, 1], cp[j, 2]
         px = sigma * cx0
         nx0, ny, nz = nrm[j, 0], nrm[j, 1], nrm[j, 2]
@@ -191,40 +204,23 @@ def leg_aic_gamma_derivatives(cp, nrm, xn, nxt, ka, kb, e, gamma, wnode, sigma, 
         vsx, vsy, vsz = 0.0, 0.0, 0.0
         gex, gey, gez = 0.0, 0.0, 0.0
         ds = 0.0
-        for k in range(nk):
-            g = gamma[k]
-            wx, wy, wz, cgx, cgy, cgz, gax, gay, gaz, gbx, gby, gbz = _segment_pair_vgrad(
-                px, cy, cz, ax[k], ay[k], az[k], bx[k], by[k], bz[k], nx, ny, nz, mirror)
-            gcx += g * cgx
-            gcy += g * cgy
-            gcz += g * cgz
-            vsx += g * wx
-            vsy += g * wy
-            vsz += g * wz
-            ds += g * (gax * ax[k] + gbx * bx[k])
-            gbound[0, k] = g * gax
-            gbound[1, k] = g * gay
-            gbound[2, k] = g * gaz
-            gbound[3, k] = g * gbx
-            gbound[4, k] = g * gby
-            gbound[5, k] = g * gbz
-        for f in range(nseg):
-            g = wnode[f]
+        for m in range(nfin):
+            g = fw[m]
             wx, wy, wz, cgx, cgy, cgz, gsx, gsy, gsz, gtx, gty, gtz = _segment_pair_vgrad(
-                px, cy, cz, sx[f], sy[f], sz[f], tx[f], ty[f], tz[f], nx, ny, nz, mirror)
+                px, cy, cz, fsx[m], fsy[m], fsz[m], ftx[m], fty[m], ftz[m], nx, ny, nz, mirror)
             gcx += g * cgx
             gcy += g * cgy
             gcz += g * cgz
             vsx += g * wx
             vsy += g * wy
             vsz += g * wz
-            ds += g * (gsx * sx[f] + gtx * tx[f])
-            gfil[0, f] = g * gsx
-            gfil[1, f] = g * gsy
-            gfil[2, f] = g * gsz
-            gfil[3, f] = g * gtx
-            gfil[4, f] = g * gty
-            gfil[5, f] = g * gtz
+            ds += g * (gsx * fsx[m] + gtx * ftx[m])
+            gseg[0, m] = g * gsx
+            gseg[1, m] = g * gsy
+            gseg[2, m] = g * gsz
+            gseg[3, m] = g * gtx
+            gseg[4, m] = g * gty
+            gseg[5, m] = g * gtz
         for f in range(nseg, nn):
             g = wnode[f]
             vx, vy, vz, rx_, ry_, rz_, e1x, e1y, e1z = _semi_dir_vgrad(
@@ -243,19 +239,16 @@ def leg_aic_gamma_derivatives(cp, nrm, xn, nxt, ka, kb, e, gamma, wnode, sigma, 
             gey += g * (e1y + mirror * e2y)
             gez += g * (e1z - mirror * e2z)
             ds += g * gsx * sx[f]
-            gfil[0, f] = g * gsx
-            gfil[1, f] = g * gsy
-            gfil[2, f] = g * gsz
-        for k in range(nk):
+            gsemi[0, f - nseg] = g * gsx
+            gsemi[1, f - nseg] = g * gsy
+            gsemi[2, f - nseg] = g * gsz
+        for m in range(nfin):
             for q in range(3):
-                gnode[ka[k], q] += gbound[q, k]
-                gnode[kb[k], q] += gbound[3 + q, k]
-        for f in range(nn):
+                gnode[fstart[m], q] += gseg[q, m]
+                gnode[fend[m], q] += gseg[3 + q, m]
+        for f in range(nseg, nn):
             for q in range(3):
-                gnode[f, q] += gfil[q, f]
-        for f in range(nseg):
-            for q in range(3):
-                gnode[nxt[f], q] += gfil[3 + q, f]
+                gnode[f, q] += gsemi[q, f - nseg]
         if want_jac:
             row = jac[j]
             row[:] = 0.0

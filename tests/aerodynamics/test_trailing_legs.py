@@ -40,9 +40,13 @@ AIC_RTOL = 1e-12
 assert gamma(50 * 4 * 5 * 3) < AIC_RTOL
 
 
+# the y = 0 image's circulation sign: symmetric half model, full span, antisymmetric half model
+IMAGES = [True, False, -1.0]
+
+
 @pytest.mark.parametrize("legs", tl.LEGS)
 @pytest.mark.parametrize("wake", tl.WAKES)
-@pytest.mark.parametrize("symmetric", [True, False])
+@pytest.mark.parametrize("symmetric", IMAGES)
 def test_leg_aic_matches_the_numpy_reference(legs, wake, symmetric):
     lay, x = _distorted_mesh()
     g = box_geometry(x, box_corner_indices(lay))
@@ -69,7 +73,7 @@ def test_straight_legs_along_x_are_the_horseshoe_kernel_and_equal_legs_along_str
 
 
 @pytest.mark.parametrize("legs", tl.LEGS)
-@pytest.mark.parametrize("symmetric", [True, False])
+@pytest.mark.parametrize("symmetric", IMAGES)
 def test_leg_derivative_kernel_matches_complex_step(legs, symmetric):
     """d R / d (corners through the vortices, receiving point, normal, sigma, wake direction) of
     R_j = n_j . sum_k v_k(C_j) Gamma_k against complex step of the numpy twin (exact to round-off):
