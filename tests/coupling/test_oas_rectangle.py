@@ -101,7 +101,12 @@ def ours(radius, thickness, stiff=1.0, rigid=False, variant=(), boxes=(NX, NY), 
     wing = WingPlanform(semi_span=B, root_chord=C, tip_chord=C, twist_deg=(0.0,), chordwise_boxes=nx,
                         spanwise_boxes=ny, elastic_axis=0.35, thickness_to_chord=TC)
     mat = Material(E=E * stiff, G=G * stiff, nu=0.3, rho=MRHO, yield_stress=YIELD, name="oas")
-    solver = CouplingOptions(coupling="nonlinear", transfer="rigid_link", atol=1e-10, rtol=1e-14, **lattice)
+    # atol: the coupled residual's round-off floor on this wing is 1e-10..6e-10 (Newton with the variants'
+    # inexact Jacobians reaches it in 4 iterations and then wanders there, 7 or 18 iterations to a lucky
+    # iterate below 1e-10 depending on the last bits of the AIC derivatives); 2e-9 sits above it with a
+    # margin of 3 for other machines' round-off. The thickness quotient needs CL to ~5e-9 for 1e-3 of itself
+    # (the 1e-3 step changes CL by 5.5e-6); a residual of 2e-9 moves CL by ~1e-12 (9e-13 between those runs)
+    solver = CouplingOptions(coupling="nonlinear", transfer="rigid_link", atol=2e-9, rtol=1e-14, **lattice)
     d = ModelDefinition(wing=wing, winglet=None, beam_mesh=BeamMesh(wing_elements=ny), section="explicit",
                         explicit_sections={"wing": sec}, material=mat, solver=solver)
     pt = FlightPoint("p", alpha_deg=ALPHA, mach=0.0, q=Q)
