@@ -115,13 +115,16 @@ def attachment_values(p, x_seg, x0, e_s, e_c, nrm, s_nodes, exn, a, low, high, i
     return link, out, hb, ht, c_p
 
 
-@njit(cache=True)
-def spline_frame(x_seg):
+def spline_frame_py(x_seg):
     """Spline axis frame of a segment's nodes x_seg (N, 3), float or complex (no checks: see
     transfer_matrix.segment_frame). Returns x0 (3,) first node, e_s (3,) unit axis through the
     first and last node, e_c (3,) unit chordwise axis (x - (x.e_s) e_s), n = e_c x e_s, s_nodes (N,)
     the nodes' stations along e_s from x0 and exn (N, 3) = e_k x n, the rigid arms from the nodes
-    to their projections on the axis crossed with n."""
+    to their projections on the axis crossed with n.
+
+    Array code that numba compiles as it is (``spline_frame``, called inside complex_step_passes);
+    transfer_matrix.segment_frame runs this plain version: once per segment and geometry, where
+    the interpreter takes microseconds and loading the compiled code milliseconds."""
     nn = x_seg.shape[0]
     x0 = x_seg[0].copy()
     axis = x_seg[nn - 1] - x0
@@ -133,16 +136,19 @@ def spline_frame(x_seg):
     n[0] = e_c[1] * e_s[2] - e_c[2] * e_s[1]
     n[1] = e_c[2] * e_s[0] - e_c[0] * e_s[2]
     n[2] = e_c[0] * e_s[1] - e_c[1] * e_s[0]
-    s_nodes = np.empty(nn, dtype=x_seg.dtype)
+    dx, dy, dz = x_seg[:, 0] - x0[0], x_seg[:, 1] - x0[1], x_seg[:, 2] - x0[2]
+    s_nodes = dx * e_s[0] + dy * e_s[1] + dz * e_s[2]
+    ax = x0[0] + s_nodes * e_s[0] - x_seg[:, 0]          # arms x0 + s e_s - x_k
+    ay = x0[1] + s_nodes * e_s[1] - x_seg[:, 1]
+    az = x0[2] + s_nodes * e_s[2] - x_seg[:, 2]
     exn = np.empty((nn, 3), dtype=x_seg.dtype)
-    for k in range(nn):
-        d = x_seg[k] - x0
-        s_nodes[k] = d[0] * e_s[0] + d[1] * e_s[1] + d[2] * e_s[2]
-        arm = x0 + s_nodes[k] * e_s - x_seg[k]
-        exn[k, 0] = arm[1] * n[2] - arm[2] * n[1]
-        exn[k, 1] = arm[2] * n[0] - arm[0] * n[2]
-        exn[k, 2] = arm[0] * n[1] - arm[1] * n[0]
+    exn[:, 0] = ay * n[2] - az * n[1]
+    exn[:, 1] = az * n[0] - ax * n[2]
+    exn[:, 2] = ax * n[1] - ay * n[0]
     return x0, e_s, e_c, n, s_nodes, exn
+
+
+spline_frame = njit(cache=True)(spline_frame_py)
 
 
 @njit(cache=True, parallel=True)

@@ -54,7 +54,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from aeroelastic_components.common.layout import AeroLayout, BeamLayout
-from aeroelastic_components.transfer.attachment_kernel import attachment_values, spline_frame
+from aeroelastic_components.transfer.attachment_kernel import attachment_values, spline_frame_py
 
 METHODS = ("rigid_link", "beam_spline")
 
@@ -178,7 +178,7 @@ class SegmentFrame:
 
 def segment_frame(x_seg, name):
     """Spline axis frame of a segment with nodes ``x_seg`` (N, 3); checks the node spacing
-    (values: attachment_kernel.spline_frame)."""
+    (values: attachment_kernel.spline_frame_py)."""
     length = _norm(x_seg[-1] - x_seg[0])
     if length.real <= 0.0:
         raise ValueError(f"x_struct0: the first and last node of segment {name!r} coincide")
@@ -186,7 +186,7 @@ def segment_frame(x_seg, name):
     if np.sqrt(max(1.0 - e_s0 * e_s0, 0.0)) < 1e-6:     # |x - (x.e_s) e_s|
         raise ValueError(f"x_struct0: segment {name!r} runs along the free stream (x); the spline "
                          f"plane (spline axis + x) is undefined")
-    frame = SegmentFrame(*spline_frame(np.ascontiguousarray(x_seg)))
+    frame = SegmentFrame(*spline_frame_py(np.ascontiguousarray(x_seg)))
     ds = np.diff(frame.s_nodes.real)
     bad = np.nonzero(ds <= 1e-9 * length.real)[0]
     if bad.size:
