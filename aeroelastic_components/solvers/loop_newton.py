@@ -1,7 +1,13 @@
 """LoopNewton: Newton on the coupled loop that leaves out the partials its linear solves never read."""
 import numpy as np
+import openmdao.api as om
 
 from aeroelastic_components.solvers import openmdao_adapter as oma
+
+# a residual that came down by STALL_DROP from its start and then stayed within a factor STALL_BAND
+# for STALL_ITERATIONS Newton iterations has reached its round-off level (Newton converges
+# quadratically until there): the failure message says so, and what atol would be met
+STALL_DROP, STALL_BAND, STALL_ITERATIONS = 1e-6, 10.0, 5
 
 
 def fed_by(system):
@@ -32,7 +38,9 @@ class LoopNewton(oma.NewtonHooks):
     the semi-span for the displacement transfer's residual u_aero - G u_struct (m), which holds the
     round-off of the beam solve (~1e-9 of the deflection, which on a fine model reaches an absolute
     atol in metres and would keep Newton iterating on round-off after a design change).
-    The linear solvers' norms are not changed. A Newton around a loop that its own Newton converges
+    The linear solvers' norms are not changed. A solve that fails to converge because its residual
+    stalled at its round-off level (``stall_note``) says so in its AnalysisError, with the level:
+    an atol below it cannot be met on that model. A Newton around a loop that its own Newton converges
     (the trim: solve_subsystems) may measure only the residual it alone drives (``norm_only``: the
     balance's relative lift error); the others then hold the inner solver's tolerance and the
     round-off of the explicit outputs (element loads ~1e-6 N m), which an absolute atol cannot meet.
@@ -54,9 +62,31 @@ class LoopNewton(oma.NewtonHooks):
                              f"and max_sub_solves >= maxiter (every iteration re-solves the subsystems)")
         self._frozen = None
         self._weights = None
+        self._norms = []
 
     def convergence_norm(self, norm):
-        """OpenMDAO's residual norm, or with ``norm_refs`` / ``norm_only`` the weighted one."""
+        """OpenMDAO's residual norm, or with ``norm_refs`` / ``norm_only`` the weighted one; kept per
+        iteration of the current solve (``stall_note``)."""
+        norm = self._weighted_norm(norm)
+        self._norms.append(norm)
+        return norm
+
+    def stall_note(self):
+        """'' or, when the residual of the current solve came down by STALL_DROP and then stayed within
+        STALL_BAND for the last STALL_ITERATIONS iterations, a sentence giving that round-off level."""
+        norms = self._norms
+        if len(norms) < STALL_ITERATIONS + 1:
+            return ""
+        tail = norms[-STALL_ITERATIONS:]
+        low, high = min(tail), max(tail)
+        if not (0.0 < low and high <= STALL_BAND * low and high <= STALL_DROP * norms[0]):
+            return ""
+        return (f"Its residual fell from {norms[0]:.3g} to {low:.3g} and stayed between {low:.3g} and "
+                f"{high:.3g} for its last {STALL_ITERATIONS} iterations: that is the residual's round-off "
+                f"level on this model, which atol {self.options['atol']:g} (rtol {self.options['rtol']:g}) is "
+                f"below; set atol above {high:.2g}.")
+
+    def _weighted_norm(self, norm):
         refs, only = self.options["norm_refs"] or {}, self.options["norm_only"]
         if (not refs and only is None) or (only is not None and self.group.under_complex_step):
             return norm                          # (no subsystem solves under complex step)
@@ -101,8 +131,14 @@ class LoopNewton(oma.NewtonHooks):
             comp.frozen_inputs = inputs
             if outputs is not None:
                 comp.frozen_outputs = frozenset() if own_read else outputs
+        self._norms = []
         try:
             super().solve()
+        except om.AnalysisError as err:
+            note = self.stall_note()
+            if not note:
+                raise
+            raise om.AnalysisError(f"{err} {note}") from err
         finally:
             for (comp, _, outputs), (inputs, own) in zip(frozen, outer):
                 comp.frozen_inputs = inputs

@@ -8,7 +8,11 @@ Totals after a design change (Newton linearised with stale external partials) mu
 fresh problem built at the new design. Newton's norm measures the displacement-transfer residual
 against the semi-span (norm_refs): one Newton step per design on the finest seed model.
 """
+import re
+from dataclasses import replace
+
 import numpy as np
+import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_near_equal
 
@@ -166,3 +170,30 @@ def test_newton_copies_the_aic_into_its_partial_only_for_solvers_that_read_it(li
     prob.compute_totals(of=["p.CL"], wrt=["p.alpha"])
     partial, A = _aic_partial(prob)
     assert np.array_equal(partial, A)
+
+
+def _run(atol, maxiter=None):
+    """The coarse wing + winglet, nonlinear coupling, at tolerances (atol, rtol 1e-16): None, or the
+    AnalysisError's message."""
+    d = coarse_definition(cant=45.0, coupling="nonlinear", atol=atol, rtol=1e-16)
+    if maxiter is not None:
+        d = replace(d, solver=replace(d.solver, maxiter=maxiter))
+    prob = build_problem(d, [POINT], geometry_partials=False)
+    try:
+        prob.run_model()
+    except om.AnalysisError as err:
+        return str(err)
+    return None
+
+
+def test_a_residual_stalled_at_round_off_says_so_and_its_level_is_met():
+    """An atol below the residual's round-off level cannot be met: the AnalysisError says where the
+    residual stalled, and a solve to the atol it names converges; a solve stopped early (2 iterations,
+    the residual still falling) or converged says nothing of the kind."""
+    message = _run(1e-16)
+    assert message is not None and "round-off level" in message, message
+    level = float(re.search(r"set atol above (\d[\d.]*(?:e[+-]?\d+)?)", message).group(1))
+    assert level > 0.0, message
+    assert _run(2.0 * level) is None
+    early = _run(1e-16, maxiter=2)
+    assert early is not None and "round-off" not in early, early
