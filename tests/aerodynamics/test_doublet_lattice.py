@@ -105,7 +105,6 @@ def test_pitch_forces_against_panelaero_parabolic(name):
     pitch_forces_against_panelaero_parabolic(name, 2)
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(MESHES))
 def test_pitch_forces_against_panelaero_parabolic_fine(name):
     """As test_pitch_forces_against_panelaero_parabolic on the meshes refined twice more (384-512 boxes)."""

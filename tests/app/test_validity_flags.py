@@ -30,7 +30,6 @@ def test_run_static_above_divergence_warns_and_strict_raises(small):
         FlightPoint("p", alpha_deg=3.0, q=1e4, strict="yes")
 
 
-@pytest.mark.slow
 def test_cli_measured_commands_and_the_seed_cases(tmp_path, capsys):
     # the two commands: unstable, divergence q in the summary and the JSON, exit code 0
     for args, q_div in ((["--q", "200000", "--cant", "45"], 128047.0), (["--q", "1000000"], 117399.0)):

@@ -113,7 +113,6 @@ def test_dlm_provider_bad_input(hinged_dlm):
         FlutterModel(d, mach=0.4, n_modes=4, aero="panel")
 
 
-@pytest.mark.slow
 def test_matched_mach_flutter_on_the_small_atr():
     """Matched-point flutter (V_f = M a, sea level) of the small ATR 72 (30 deg cant, k_h 1e5 N m/rad, the
     non-structural mass above) from DLM tables at Mach 0.3, 0.5, 0.7, 0.9: the matched Mach lies in the

@@ -54,7 +54,6 @@ def test_very_stiff_hinge_flutter_equals_locked(hinged):
     assert abs(a["frequency_hz"] / b["frequency_hz"] - 1) < 1e-4
 
 
-@pytest.mark.slow
 def test_flutter_speed_vs_hinge_stiffness_reaches_locked_plateau():
     """The folding winglet's design chart on the small ATR model with a non-structural mass (150 kg/m,
     CG 0.15 chord aft of the beam; the model files carry no fuel or systems mass), quasi-steady VLM:
