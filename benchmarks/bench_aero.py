@@ -7,15 +7,14 @@ Peak memory: tracemalloc peak of one full analysis (numpy allocations) and the p
 Run: python benchmarks/bench_aero.py [--markdown FILE]
 """
 import resource
-import statistics
 import sys
-import time
 import tracemalloc
 
 import numpy as np
 import scipy.linalg
 
 import bench_markdown
+from bench_timing import median_time
 from aeroelastic_components.common.layout import AeroLayout, AeroSurface
 from aeroelastic_components.aerodynamics.box_geometry import box_corner_indices
 from aeroelastic_components.aerodynamics import vortex_kernels as vk
@@ -53,15 +52,6 @@ def analysis(lay, x, mach=0.4, alpha=3.0, q=11348.4):
     gam = scipy.linalg.lu_solve(lu, freestream_normalwash(geom.normal, alpha))
     f = q * (nodal_force_matrix(lay, x) @ gam)
     return f, trefftz_drag_area(geom, gam, True)
-
-
-def median_time(fn, n=3):
-    ts = []
-    for _ in range(n):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return statistics.median(ts)
 
 
 def main(markdown=None):

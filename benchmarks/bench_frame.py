@@ -12,10 +12,11 @@ Median of N_RUNS wall times.
     python benchmarks/bench_frame.py [--quick]
 """
 import sys
-import time
+from functools import partial
 
 import numpy as np
 
+import bench_timing
 from bench_structures import build
 from aeroelastic_components.structures import AL2024, BeamModel
 from aeroelastic_components.structures.frame_graph import (BeamChain, ConcentratedMass, Constraint, FrameGraph,
@@ -24,16 +25,8 @@ from aeroelastic_components.structures.frame_model import FrameModel
 from aeroelastic_components.structures.inertia_relief import InertiaRelief
 
 N_RUNS = 5
+median_time = partial(bench_timing.median_time, n=N_RUNS)
 H = np.array([1.0, 0.0, 0.0])
-
-
-def median_time(fn, n=N_RUNS):
-    times = []
-    for _ in range(n):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
 
 
 def line_case(n_elem):

@@ -29,14 +29,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-
-def median_time(fn, n):
-    ts = []
-    for _ in range(n):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return statistics.median(ts)
+from bench_timing import median_time
 
 
 def aic_table(repeat):

@@ -7,10 +7,9 @@ solved, the tables) in one process after the imports (the issue's goal for HA144
 Wall times: median of 5 runs after a warm-up. Run (from the checkout's root):
 PYTHONPATH=. python benchmarks/bench_nastran_import.py
 """
-import statistics
-import time
 from pathlib import Path
 
+from bench_timing import median_time
 from aeroelastic_components.nastran.deck import deck_from_text, read_deck
 from aeroelastic_components.nastran.deck_model import deck_model
 from aeroelastic_components.structures.frame_model import FrameModel
@@ -33,14 +32,10 @@ def synthetic_deck(n_el=2000, nspan=50, nchord=40):
     return "\n".join(lines) + "\n"
 
 
-def median_time(fn, runs=5):
+def warm_median_time(fn, runs=5):
+    """bench_timing.median_time of ``runs`` calls after one warm-up call."""
     fn()
-    times = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    return median_time(fn, runs)
 
 
 def main():
@@ -51,10 +46,10 @@ def main():
     for name, text_of in cases:
         text = text_of()
         deck = deck_from_text(text)
-        t_read = median_time(lambda: deck_from_text(text))
-        t_model = median_time(lambda: deck_model(deck))
+        t_read = warm_median_time(lambda: deck_from_text(text))
+        t_model = warm_median_time(lambda: deck_model(deck))
         graph = deck_model(deck).graph
-        t_frame = median_time(lambda: FrameModel(graph), runs=3)
+        t_frame = warm_median_time(lambda: FrameModel(graph), runs=3)
         rows.append((name, sum(deck.counts.values()), t_read, t_model, t_frame))
     print(f"{'deck':34s} {'cards':>6s} {'read_deck s':>12s} {'deck_model s':>13s} {'FrameModel s':>13s} "
           f"{'(read+model)/FrameModel':>24s}")
@@ -65,7 +60,7 @@ def main():
     print(f"{'deck':34s} {'subcases':>9s} {'aeroelastic nastran run s':>26s}")
     for name in ("ha144a.dat", "aerobeam.bdf", "pt145.bdf"):
         r = run_deck(DECKS / name)
-        print(f"{name:34s} {len(r['subcases']):9d} {median_time(lambda: run_deck(DECKS / name)):26.4f}")
+        print(f"{name:34s} {len(r['subcases']):9d} {warm_median_time(lambda: run_deck(DECKS / name)):26.4f}")
 
 
 if __name__ == "__main__":

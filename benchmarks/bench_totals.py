@@ -37,11 +37,13 @@ on the 1800-box meshes because of the dense AIC block).
 import resource
 import sys
 import time
+from functools import partial
 
 import numpy as np
 import openmdao.api as om
 
 import bench_markdown
+import bench_timing
 from aeroelastic_components.solvers.openmdao_adapter import derivative_mode, iteration_count, subsystem, wrap_linearize
 from aeroelastic_components.coupling.coupled import CouplingOptions
 from aeroelastic_components.geometry.planform import BeamMesh
@@ -49,6 +51,7 @@ from aeroelastic_components.presets.atr72 import ELEMENT_SIZES_M, atr72_wing, at
 from aeroelastic_components.coupling.static_model import FlightPoint, ModelDefinition, StaticAeroelasticModel, set_flight_points
 
 N_RUNS = 3
+median_time = partial(bench_timing.median_time, n=N_RUNS)
 CASE3 = FlightPoint("case3", alpha_deg=8.0, mach=0.4, q=11348.4)
 RESPONSES = ["case3.CL", "case3.lift", "case3.hinge_moment", "case3.failure", "structural_mass",
              "case3.root_bending_moment", "case3.tip_displacement"]
@@ -83,15 +86,6 @@ def build(element_size, boxes, mode, linear_solver="direct", point=CASE3, flight
     prob.setup(mode=mode)
     set_flight_points(prob, [point])
     return prob, d
-
-
-def median_time(fn, n=N_RUNS):
-    times = []
-    for _ in range(n):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
 
 
 def set_design(prob, k, base):

@@ -16,18 +16,10 @@ import numpy as np
 import openmdao.api as om
 
 import bench_markdown
+from bench_timing import median_time
 from aeroelastic_components.presets.atr72 import atr72_folding_wing
 from aeroelastic_components.transfer import (METHODS, DisplacementTransfer, LoadTransfer, TransferDerivatives,
                                              transfer_matrix)
-
-
-def median_time(fn, runs):
-    times = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
 
 
 def peak_memory(fn):

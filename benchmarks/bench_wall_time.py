@@ -45,6 +45,8 @@ import sys
 import time
 from pathlib import Path
 
+from bench_timing import median_time
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 GOALS = {"rectangular": 0.15, "finest": 0.3}
@@ -190,12 +192,7 @@ def blank_set_up(model, definition, repeats=3):
         p.setup(mode="fwd")
         p.final_setup()
 
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        build()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
+    return median_time(build, repeats)
 
 
 def run_child(case, root=ROOT, threads=()):

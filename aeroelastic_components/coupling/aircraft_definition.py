@@ -17,7 +17,7 @@ import numpy as np
 import openmdao.api as om
 
 from aeroelastic_components.common.layout import AeroLayout
-from aeroelastic_components.coupling.coupled import CouplingOptions
+from aeroelastic_components.coupling.coupled import CouplingOptions, freeze_point_extras
 from aeroelastic_components.structures import BeamMass
 from aeroelastic_components.structures.beam_element import PROP_ORDER
 from aeroelastic_components.structures.beam_solver_comp import PROP_UNITS
@@ -78,12 +78,7 @@ class AircraftDefinition:
         p = np.asarray(self.moment_ref, dtype=float)
         if p.shape != (3,) or not np.all(np.isfinite(p)):
             raise ValueError(f"{owner}.moment_ref must be 3 finite numbers (m), got {self.moment_ref!r}")
-        for key in ("control_surfaces", "aero_monitors", "beam_monitors", "deflections_deg"):
-            object.__setattr__(self, key, tuple(getattr(self, key)))
-        names = [c.name for c in self.control_surfaces]
-        unknown = [n for n, _ in self.deflections_deg if n not in names]
-        if unknown:
-            raise ValueError(f"{owner}.deflections_deg: {unknown[0]!r} is not a control surface; they are {names}")
+        freeze_point_extras(self, owner)
         ne = self.frame.layout.n_elements
         if self.recovery is not None:
             bad = [k for k in REC_KEYS if np.shape(self.recovery.get(k)) != (ne, 4)]

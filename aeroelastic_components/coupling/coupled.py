@@ -86,6 +86,20 @@ class CouplingOptions:
             raise ValueError("CouplingOptions: atol and rtol must be > 0 and maxiter >= 1")
 
 
+POINT_EXTRAS = ("control_surfaces", "aero_monitors", "beam_monitors", "deflections_deg")
+
+
+def freeze_point_extras(definition, owner):
+    """A model definition's (frozen dataclass) extras for its StaticAeroelasticPoints as tuples, and
+    a ValueError naming ``owner`` when a deflection names no control surface."""
+    for key in POINT_EXTRAS:
+        object.__setattr__(definition, key, tuple(getattr(definition, key)))
+    names = [c.name for c in definition.control_surfaces]
+    unknown = [n for n, _ in definition.deflections_deg if n not in names]
+    if unknown:
+        raise ValueError(f"{owner}.deflections_deg: {unknown[0]!r} is not a control surface; they are {names}")
+
+
 def _linear_solver(kind, iprint):
     if kind == "direct":
         return RefinedDirectSolver(assemble_jac=True)

@@ -21,7 +21,7 @@ from aeroelastic_components.aerodynamics.control_surface import ControlSurface, 
 from aeroelastic_components.common import thread_pools
 from aeroelastic_components.common.atmosphere import H_MAX, dynamic_pressure, isa
 from aeroelastic_components.common.input_checks import number_in
-from aeroelastic_components.coupling.coupled import CouplingOptions, StaticAeroelasticPoint
+from aeroelastic_components.coupling.coupled import CouplingOptions, StaticAeroelasticPoint, freeze_point_extras
 from aeroelastic_components.common.flight_conditions import ALPHA_RANGE_DEG, Q_RANGE_PA
 from aeroelastic_components.coupling.aircraft_definition import AircraftDefinition
 from aeroelastic_components.geometry.folding_wing import FoldingWing
@@ -123,12 +123,7 @@ class ModelDefinition:
         if not self.hinge_stiffness > 0:
             raise ValueError(f"ModelDefinition.hinge_stiffness must be > 0 N m/rad (inf = locked), "
                              f"got {self.hinge_stiffness!r}")
-        for key in ("control_surfaces", "aero_monitors", "beam_monitors", "deflections_deg"):
-            object.__setattr__(self, key, tuple(getattr(self, key)))
-        names = [c.name for c in self.control_surfaces]
-        unknown = [n for n, _ in self.deflections_deg if n not in names]
-        if unknown:
-            raise ValueError(f"ModelDefinition.deflections_deg: {unknown[0]!r} is not a control surface; they are {names}")
+        freeze_point_extras(self, "ModelDefinition")
 
     @classmethod
     def from_model(cls, model):

@@ -159,3 +159,16 @@ def test_a_doe_driver_with_a_recorder_sweeps_a_control_deflection(tmp_path):
     # relative load imbalance 1e-7: 1e-6 of the increment)
     assert len(lifts) == 3 and lifts[2] > lifts[1] > lifts[0]
     assert lifts[2] - lifts[1] == pytest.approx(2.0 * (lifts[1] - lifts[0]), rel=1e-6)
+
+
+def test_a_deflection_of_no_control_surface_is_refused_by_both_definitions(kinked):
+    """Both definitions check their points' default deflections by name, before any set-up."""
+    from aeroelastic_components.coupling.static_model import ModelDefinition
+    from aeroelastic_components.presets.atr72 import atr72_wing
+
+    d = aircraft_definition(kinked)
+    with pytest.raises(ValueError, match=r"AircraftDefinition.deflections_deg: 'flap' is not a control surface; "
+                                         r"they are \['AILERON'\]"):
+        replace(d, deflections_deg=(("flap", 5.0),))
+    with pytest.raises(ValueError, match=r"ModelDefinition.deflections_deg: 'flap' is not a control surface"):
+        ModelDefinition(wing=atr72_wing("coarse"), deflections_deg=(("flap", 5.0),))
